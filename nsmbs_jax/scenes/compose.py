@@ -1,0 +1,297 @@
+"""Scene composition with MjSpec: floor, table, robot (from its URDF), object, actuators, contact filter.
+
+Contact filtering (contype / conaffinity bits) makes MuJoCo test only the pairs that matter:
+gripper vs object, object vs table and floor, arm and gripper vs table; robot self-collision is
+tested only on the explicit ``<pair>`` list of the robot's ``self_collision`` entry.
+"""
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from .objects import MUG_PARTS, ObjectSpec, get_object
+from .robots import RobotSpec, get_robot
+from .urdf_import import ImportOptions, import_urdf
+
+# geom classes (also the contype bit of each class)
+TABLE, OBJECT, ARM, HAND, STATIC, FLOOR = 1, 2, 4, 8, 16, 32
+CLASS_NAMES = {TABLE: "table", OBJECT: "object", ARM: "arm", HAND: "hand", STATIC: "static", FLOOR: "floor"}
+# what each class wants to collide with (conaffinity)
+AFFINITY = {TABLE: 0, FLOOR: 0, OBJECT: TABLE | FLOOR, ARM: TABLE, HAND: TABLE | OBJECT, STATIC: 0}
+
+
+@dataclass(frozen=True)
+class SceneOptions:
+    """Physics options of a scene (defaults: 5 ms step, Newton solver, pyramidal cones).
+
+    ``iterations`` / ``ls_iterations`` are the constraint solver's caps; on the GPU fewer iterations
+    are much faster (see benchmarks/RESULTS.md).
+    """
+
+    timestep: float = 0.005
+    iterations: int = 20
+    ls_iterations: int = 10
+    friction: float = 1.0
+    extra_hold_s: float = 1.0
+
+    def __post_init__(self):
+        from ..errors import InputError
+        if not (0 < self.timestep <= 0.05):
+            raise InputError(f"timestep must be in (0, 0.05] s, got {self.timestep}")
+        if self.iterations < 1 or self.ls_iterations < 1:
+            raise InputError("solver iterations must be >= 1")
+
+
+@dataclass(frozen=True)
+class Scene:
+    """A compiled robot + object scene and the indices an episode needs (host-side, numpy)."""
+
+    robot: RobotSpec
+    obj: ObjectSpec
+    options: SceneOptions
+    spec: mujoco.MjSpec
+    model: mujoco.MjModel
+    arm_qpos_adr: np.ndarray
+    arm_dof_adr: np.ndarray
+    arm_act: np.ndarray
+    grip_act: np.ndarray
+    arm_lower: np.ndarray
+    arm_upper: np.ndarray
+    ctrl_open: np.ndarray  # full ctrl vector with the gripper open, arm at the start pose
+    ctrl_closed_grip: np.ndarray  # gripper actuator commands when closed
+    object_body: int
+    object_qpos_adr: int
+    ee_body: int
+    hand_root_body: int
+    robot_root_body: int
+    table_geom: int
+    floor_geom: int
+    geom_class: np.ndarray  # [ngeom] class bit of every geom
+    geom_part: np.ndarray  # [ngeom] mug part index (0..3) or -1
+    allowed_pairs: frozenset
+    n_steps: int  # steps of the episode T
+    n_hold: int  # steps of the extra hold second
+
+    @property
+    def name(self) -> str:
+        return f"{self.robot.name}-{self.obj.name}"
+
+    @property
+    def n_dof(self) -> int:
+        return self.robot.n_dof
+
+    @property
+    def genome_size(self) -> int:
+        return self.robot.genome_size
+
+    def initial_qpos(self) -> np.ndarray:
+        return self.model.qpos0.copy()
+
+
+def _body_subtree(model, root):
+    ids = [b for b in range(model.nbody) if _is_ancestor(model, root, b)]
+    return np.array(ids)
+
+
+def _is_ancestor(model, a, b):
+    while True:
+        if b == a:
+            return True
+        if b == 0:
+            return False
+        b = model.body_parentid[b]
+
+
+def _build_spec(robot: RobotSpec, obj: ObjectSpec, options: SceneOptions) -> mujoco.MjSpec:
+    spec = import_urdf(robot.urdf_path, ImportOptions(ee_link=robot.ee_link))
+    spec.modelname = f"{robot.name}_{obj.name}"
+    spec.option.timestep = options.timestep
+    spec.option.iterations = options.iterations
+    spec.option.ls_iterations = options.ls_iterations
+    spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    spec.compiler.autolimits = True
+    spec.visual.global_.offwidth = 1280
+    spec.visual.global_.offheight = 960
+    spec.stat.center = [robot.table_center[0] * 0.5, robot.table_center[1] * 0.5, robot.table_center[2]]
+    spec.stat.extent = 1.6
+    # robot: base placement, gravity compensation, classes of geoms
+    root = spec.worldbody.bodies[0]
+    root.pos = list(robot.base_pos)
+    hand_links = set(_subtree_names(spec.body(robot.hand_root)))
+    for body in spec.bodies:
+        if body.name == "world":
+            continue
+        body.gravcomp = 1.0
+        for g in body.geoms:
+            cls = HAND if body.name in hand_links else (STATIC if body.name in robot.static_links else ARM)
+            _set_class(g, cls)
+            g.rgba = [0.55, 0.57, 0.62, 1] if cls != HAND else [0.25, 0.25, 0.28, 1]
+            g.friction = [options.friction, 0.005, 0.0001]
+    # joints: armature and damping so position servos are stiff and stable at a 5 ms step
+    arm, grip = set(robot.arm_joints), set(robot.gripper.joints)
+    for j in spec.joints:
+        if j.name in arm:
+            j.armature = 0.1 if robot.name != "pepper" else 0.01
+            j.damping = [1.0 if robot.name != "pepper" else 0.1, 0, 0]
+        elif j.name in grip:
+            j.armature = 0.001 if robot.name != "pepper" else 1e-4
+            j.damping = [0.1 if robot.name != "pepper" else 0.002, 0, 0]
+    # world: floor, table, lights
+    w = spec.worldbody
+    spec.add_texture(name="grid", type=mujoco.mjtTexture.mjTEXTURE_2D, builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER,
+                     rgb1=[0.85, 0.87, 0.9], rgb2=[0.75, 0.77, 0.8], width=256, height=256)
+    spec.add_material(name="grid", textures=["", "grid"], texrepeat=[8, 8], reflectance=0.05)
+    floor = w.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[4, 4, 0.05], material="grid")
+    _set_class(floor, FLOOR)
+    cx, cy, top = robot.table_center
+    sx, sy = robot.table_size
+    table = w.add_geom(name="table", type=mujoco.mjtGeom.mjGEOM_BOX, size=[sx / 2, sy / 2, 0.02],
+                       pos=[cx, cy, top - 0.02], rgba=[0.6, 0.45, 0.3, 1])
+    table.friction = [options.friction, 0.005, 0.0001]
+    _set_class(table, TABLE)
+    for dx in (-1, 1):  # legs: visual only
+        for dy in (-1, 1):
+            leg = w.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.02, 0.02, (top - 0.04) / 2],
+                             pos=[cx + dx * (sx / 2 - 0.04), cy + dy * (sy / 2 - 0.04), (top - 0.04) / 2], rgba=[0.45, 0.33, 0.22, 1])
+            leg.contype = leg.conaffinity = 0
+    if robot.base_pos[2] > 0.05:  # a stand under the robot base: visual only
+        stand = w.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.15, 0.15, robot.base_pos[2] / 2 - 0.001],
+                           pos=[robot.base_pos[0] - 0.05, robot.base_pos[1], robot.base_pos[2] / 2], rgba=[0.3, 0.3, 0.33, 1])
+        stand.contype = stand.conaffinity = 0
+    w.add_light(pos=[0.5, -0.5, 2.5], dir=[-0.2, 0.2, -1], diffuse=[0.7, 0.7, 0.7], castshadow=False)
+    w.add_light(pos=[1.5, 1.0, 2.0], dir=[-0.5, -0.3, -1], diffuse=[0.4, 0.4, 0.4], castshadow=False)
+    # object on the table, free
+    body = w.add_body(name="object", pos=[robot.object_xy[0], robot.object_xy[1], top])
+    body.add_freejoint(name="object_free")
+    obj.build(body)
+    for b in _subtree_bodies(body):
+        for g in b.geoms:
+            _set_class(g, OBJECT)
+            g.friction = [options.friction, 0.005, 0.0001]
+    # camera looking at the workspace between the robot base and the object
+    ox, oy = robot.object_xy
+    bx, by, _ = robot.base_pos
+    tgt = w.add_body(name="camera_target", pos=[(bx + 2 * ox) / 3, (by + 2 * oy) / 3, top + 0.25])
+    w.add_camera(name="overview", mode=mujoco.mjtCamLight.mjCAMLIGHT_TARGETBODY, targetbody="camera_target",
+                 pos=[ox + 1.0, oy - 1.5, top + 0.9])
+    del tgt
+    # actuators: position servos on arm joints, and on every gripper joint (one command drives all)
+    for name, kp, kv in zip(robot.arm_joints, robot.arm_kp, robot.arm_kv):
+        j = spec.joint(name)
+        lo, hi = j.range
+        eff = _urdf_effort(robot, name)
+        a = spec.add_actuator(name=f"act_{name}", target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
+        a.set_to_position(kp=kp, kv=kv)
+        a.ctrlrange = [lo, hi]
+        a.forcerange = [-eff, eff]
+    for name, o, c in zip(robot.gripper.joints, robot.gripper.open, robot.gripper.closed):
+        a = spec.add_actuator(name=f"act_{name}", target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
+        a.set_to_position(kp=robot.gripper.kp, kv=0.0)
+        j = spec.joint(name)
+        a.ctrlrange = [min(j.range), max(j.range)]
+        a.forcerange = [-robot.gripper.force, robot.gripper.force]
+    # explicit self-collision pairs
+    for moving, partners in robot.self_collision:
+        for mb in moving:
+            for pb in partners:
+                for g1 in spec.body(mb).geoms:
+                    for g2 in spec.body(pb).geoms:
+                        spec.add_pair(geomname1=g1.name, geomname2=g2.name, condim=1)
+    # start pose as the reference configuration
+    for name, q in zip(robot.arm_joints, robot.start_pose):
+        spec.joint(name).ref = 0.0
+    return spec
+
+
+def _urdf_effort(robot, joint):
+    import xml.etree.ElementTree as ET
+    root = ET.parse(robot.urdf_path).getroot()
+    for j in root.findall("joint"):
+        if j.get("name") == joint:
+            return float(j.find("limit").get("effort"))
+    raise KeyError(joint)
+
+
+def _subtree_bodies(body):
+    out = [body]
+    for b in body.bodies:
+        out.extend(_subtree_bodies(b))
+    return out
+
+
+def _subtree_names(body):
+    return [b.name for b in _subtree_bodies(body)]
+
+
+def _set_class(geom, cls):
+    geom.contype = cls
+    geom.conaffinity = AFFINITY[cls]
+
+
+@functools.lru_cache(maxsize=32)
+def build_scene(robot: str, obj: str, options: SceneOptions = SceneOptions()) -> Scene:
+    """Composes and compiles the scene of ``robot`` with ``obj`` (cached per process)."""
+    rspec, ospec = get_robot(robot), get_object(obj)
+    spec = _build_spec(rspec, ospec, options)
+    model = spec.compile()
+    jid = [model.joint(n).id for n in rspec.arm_joints]
+    arm_act = np.array([model.actuator(f"act_{n}").id for n in rspec.arm_joints])
+    grip_act = np.array([model.actuator(f"act_{n}").id for n in rspec.gripper.joints])
+    # start pose in qpos0 and the key frame
+    qpos0 = model.qpos0.copy()
+    for j, q in zip(jid, rspec.start_pose):
+        qpos0[model.jnt_qposadr[j]] = q
+    for name, o in zip(rspec.gripper.joints, rspec.gripper.open):
+        qpos0[model.jnt_qposadr[model.joint(name).id]] = o
+    model.qpos0[:] = qpos0
+    ctrl = np.zeros(model.nu)
+    ctrl[arm_act] = rspec.start_pose
+    ctrl[grip_act] = rspec.gripper.open
+    geom_class = model.geom_contype.copy().astype(np.int32)
+    geom_part = -np.ones(model.ngeom, np.int32)
+    if ospec.has_parts:
+        for k, part in enumerate(MUG_PARTS):
+            b = model.body(f"mug_{part}").id
+            geom_part[model.geom_bodyid == b] = k
+    allowed = frozenset(frozenset((model.body(a).id, model.body(b).id)) for a, b in rspec.allowed_self_contacts)
+    obj_body = model.body("object").id
+    return Scene(
+        robot=rspec, obj=ospec, options=options, spec=spec, model=model,
+        arm_qpos_adr=model.jnt_qposadr[jid].copy(), arm_dof_adr=model.jnt_dofadr[jid].copy(),
+        arm_act=arm_act, grip_act=grip_act,
+        arm_lower=model.jnt_range[jid, 0].copy(), arm_upper=model.jnt_range[jid, 1].copy(),
+        ctrl_open=ctrl, ctrl_closed_grip=np.array(rspec.gripper.closed, float),
+        object_body=obj_body, object_qpos_adr=int(model.jnt_qposadr[model.joint("object_free").id]),
+        ee_body=model.body(rspec.ee_link).id, hand_root_body=model.body(rspec.hand_root).id,
+        robot_root_body=int(model.body_rootid[model.body(rspec.hand_root).id]),
+        table_geom=model.geom("table").id, floor_geom=model.geom("floor").id,
+        geom_class=geom_class, geom_part=geom_part, allowed_pairs=allowed,
+        n_steps=int(round(rspec.episode_s / options.timestep)),
+        n_hold=int(round(options.extra_hold_s / options.timestep)),
+    )
+
+
+def candidate_pairs(model: mujoco.MjModel) -> list[tuple[int, int]]:
+    """Geom pairs the collision pipeline may test: contype/conaffinity filter, parent-child and
+    same-body exclusion, plus explicit pairs. The scene tests keep this count under a budget."""
+    out = set()
+    parent = model.body_parentid
+    weld = model.body_weldid
+    for i in range(model.ngeom):
+        for j in range(i + 1, model.ngeom):
+            bi, bj = model.geom_bodyid[i], model.geom_bodyid[j]
+            if weld[bi] == weld[bj]:
+                continue
+            if not ((model.geom_contype[i] & model.geom_conaffinity[j]) or (model.geom_contype[j] & model.geom_conaffinity[i])):
+                continue
+            wi, wj = weld[bi], weld[bj]
+            if wi != 0 and wj != 0 and (weld[parent[wi]] == wj or weld[parent[wj]] == wi):
+                continue
+            out.add((i, j))
+    for k in range(model.npair):
+        a, b = sorted((int(model.pair_geom1[k]), int(model.pair_geom2[k])))
+        out.add((a, b))
+    return sorted(out)

@@ -1,0 +1,127 @@
+"""The five objects of the paper, built from collision primitives only.
+
+Each builder adds geoms to an (empty) object body whose origin sits on the table top, at the centre
+of the object's footprint. Masses are the reference ones; MuJoCo derives inertia from the geoms.
+The mug is truly hollow: inner wall, outer wall, bottom and handle are separate welded bodies
+(``mug_inner``, ``mug_outer``, ``mug_bottom``, ``mug_handle``) so contacts name the part touched.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+import mujoco
+import numpy as np
+
+from ..errors import InputError
+
+BOX, SPHERE, CAPSULE, ELLIPSOID = (mujoco.mjtGeom.mjGEOM_BOX, mujoco.mjtGeom.mjGEOM_SPHERE,
+                                   mujoco.mjtGeom.mjGEOM_CAPSULE, mujoco.mjtGeom.mjGEOM_ELLIPSOID)
+MUG_PARTS = ("inner", "outer", "bottom", "handle")
+
+
+@dataclass(frozen=True)
+class ObjectSpec:
+    name: str
+    mass: float
+    size: tuple[float, float, float]  # bounding box (x, y, z), metres
+    build: Callable
+    description: str
+    has_parts: bool = False
+
+
+def _geom(body, name, kind, size, pos=(0, 0, 0), quat=(1, 0, 0, 0), mass=None, rgba=(0.8, 0.4, 0.2, 1)):
+    g = body.add_geom(name=name, type=kind, size=list(size) + [0] * (3 - len(size)), pos=list(pos),
+                      quat=list(quat), rgba=list(rgba))
+    if mass is not None:
+        g.mass = mass
+    return g
+
+
+def _zrot(a):
+    return (np.cos(a / 2), 0, 0, np.sin(a / 2))
+
+
+def build_cube(body):
+    h = 0.0275
+    _geom(body, "cube", BOX, (h, h, h), (0, 0, h), mass=0.1, rgba=(0.9, 0.2, 0.2, 1))
+
+
+def build_sphere(body):
+    r = 0.0275
+    _geom(body, "sphere", SPHERE, (r,), (0, 0, r), mass=0.1, rgba=(0.2, 0.5, 0.9, 1))
+
+
+def build_mug(body, n_sides: int = 8):
+    """Octagonal mug, 8 cm wide, 11 cm tall, 6 mm wall split into an inner and an outer skin."""
+    r_out, t, height, bottom = 0.04, 0.003, 0.11, 0.006
+    apothem_out = r_out * np.cos(np.pi / n_sides)
+    side = 2 * r_out * np.sin(np.pi / n_sides) + 0.002  # a little overlap closes the corners
+    parts = {p: body.add_body(name=f"mug_{p}") for p in MUG_PARTS}
+    m_wall = 0.2 * 0.3 / n_sides
+    color = {"inner": (0.95, 0.95, 0.9, 1), "outer": (0.2, 0.6, 0.4, 1), "bottom": (0.5, 0.5, 0.5, 1), "handle": (0.9, 0.6, 0.1, 1)}
+    zc = (height + bottom) / 2
+    hz = (height - bottom) / 2
+    for k in range(n_sides):
+        a = 2 * np.pi * k / n_sides
+        for part, d in (("outer", apothem_out - t / 2), ("inner", apothem_out - 1.5 * t)):
+            s = side * d / (apothem_out - t / 2)
+            _geom(parts[part], f"mug_{part}_{k}", BOX, (t / 2, s / 2, hz), (d * np.cos(a), d * np.sin(a), zc), _zrot(a),
+                  mass=m_wall, rgba=color[part])
+    ab = (apothem_out - 2 * t) / np.sqrt(2) * 1.0
+    for k in range(2):
+        _geom(parts["bottom"], f"mug_bottom_{k}", BOX, (ab, ab, bottom / 2), (0, 0, bottom / 2), _zrot(k * np.pi / 4),
+              mass=0.025, rgba=color["bottom"])
+    # handle on +y... placed on the -y side so that it faces the robots' left arms
+    r_h, y0 = 0.0055, -(apothem_out + 0.002)
+    y1 = y0 - 0.03
+    hq = (np.cos(np.pi / 4), np.sin(np.pi / 4), 0, 0)  # capsule axis along y
+    _geom(parts["handle"], "mug_handle_top", CAPSULE, (r_h, 0.015), (0, (y0 + y1) / 2, 0.09), hq, mass=0.01, rgba=color["handle"])
+    _geom(parts["handle"], "mug_handle_bottom", CAPSULE, (r_h, 0.015), (0, (y0 + y1) / 2, 0.035), hq, mass=0.01, rgba=color["handle"])
+    _geom(parts["handle"], "mug_handle_grip", CAPSULE, (r_h, 0.0275), (0, y1, 0.0625), mass=0.01, rgba=color["handle"])
+
+
+def build_pin(body):
+    """Miniature bowling pin, 13 cm tall, 7 cm wide, standing on a small flat foot."""
+    rgba = (0.95, 0.95, 0.95, 1)
+    _geom(body, "pin_foot", BOX, (0.018, 0.018, 0.003), (0, 0, 0.003), mass=0.01, rgba=rgba)
+    _geom(body, "pin_belly", ELLIPSOID, (0.035, 0.035, 0.042), (0, 0, 0.046), mass=0.07, rgba=rgba)
+    _geom(body, "pin_neck", CAPSULE, (0.014, 0.012), (0, 0, 0.093), mass=0.01, rgba=(0.8, 0.1, 0.1, 1))
+    _geom(body, "pin_head", SPHERE, (0.02,), (0, 0, 0.11), mass=0.01, rgba=rgba)
+
+
+def build_gamepad(body):
+    """Gamepad, about 16 x 10 x 7 cm: a flat body with two slanted grips, a front lip and two sticks.
+
+    It rests on the grip ends and the front lip (x points away from the grips, y across)."""
+    rgba = (0.15, 0.15, 0.18, 1)
+    _geom(body, "gamepad_body", BOX, (0.035, 0.055, 0.013), (0.01, 0, 0.032), mass=0.11, rgba=rgba)
+    _geom(body, "gamepad_lip", BOX, (0.008, 0.045, 0.011), (0.037, 0, 0.011), mass=0.02, rgba=rgba)
+    for s in (1, -1):
+        p0, p1 = np.array([0.0, s * 0.05, 0.032]), np.array([-0.04, s * 0.062, 0.016])
+        d = p1 - p0
+        L = np.linalg.norm(d)
+        z = d / L
+        axis = np.cross([0, 0, 1], z)
+        ang = np.arccos(z[2])
+        axis = axis / np.linalg.norm(axis)
+        q = (np.cos(ang / 2), *(np.sin(ang / 2) * axis))
+        _geom(body, f"gamepad_grip_{'l' if s > 0 else 'r'}", CAPSULE, (0.016, L / 2), (p0 + p1) / 2, q, mass=0.03, rgba=rgba)
+        _geom(body, f"gamepad_stick_{'l' if s > 0 else 'r'}", SPHERE, (0.011,), (0.0, s * 0.025, 0.056), mass=0.005,
+              rgba=(0.3, 0.3, 0.35, 1))
+
+
+OBJECTS: dict[str, ObjectSpec] = {
+    "cube": ObjectSpec("cube", 0.1, (0.055, 0.055, 0.055), build_cube, "5.5 cm cube, 0.1 kg"),
+    "sphere": ObjectSpec("sphere", 0.1, (0.055, 0.055, 0.055), build_sphere, "5.5 cm ball, 0.1 kg"),
+    "mug": ObjectSpec("mug", 0.2, (0.08, 0.12, 0.11), build_mug, "hollow mug with handle, 8 x 11 cm, 0.2 kg", has_parts=True),
+    "pin": ObjectSpec("pin", 0.1, (0.07, 0.07, 0.13), build_pin, "standing miniature bowling pin, 13 cm, 0.1 kg"),
+    "gamepad": ObjectSpec("gamepad", 0.2, (0.1, 0.16, 0.07), build_gamepad, "gamepad with two grips, 16 x 10 x 7 cm, 0.2 kg"),
+}
+
+
+def get_object(name: str) -> ObjectSpec:
+    try:
+        return OBJECTS[name]
+    except KeyError:
+        raise InputError(f"unknown object '{name}' (known: {', '.join(OBJECTS)})") from None
