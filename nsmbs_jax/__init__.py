@@ -7,4 +7,25 @@ if "MUJOCO_GL" not in _os.environ and not _os.environ.get("DISPLAY"):
 if _os.environ.get("MUJOCO_GL") == "osmesa":
     _os.environ.setdefault("PYOPENGL_PLATFORM", "osmesa")
 
+
+def _xla_cpu_workaround():
+    """XLA's CPU fusion emitters (jaxlib 0.10) recompute producers of nested gathers, which makes
+    MJX kinematics exponential in the depth of the body tree (a 9-body chain: 1 ms -> minutes per
+    step). Turning the emitters off restores linear cost (Kuka + cube step: 6.5 s -> 3 ms). The flag
+    only touches the CPU backend; set NSMBS_KEEP_XLA_FLAGS=1 to leave XLA_FLAGS alone."""
+    if _os.environ.get("NSMBS_KEEP_XLA_FLAGS"):
+        return
+    try:
+        from importlib.metadata import version
+        v = tuple(int(x) for x in version("jaxlib").split(".")[:2])
+    except Exception:
+        return
+    flag = "--xla_cpu_use_fusion_emitters=false"
+    flags = _os.environ.get("XLA_FLAGS", "")
+    if v[:2] in ((0, 10),) and "xla_cpu_use_fusion_emitters" not in flags:
+        _os.environ["XLA_FLAGS"] = (flags + " " + flag).strip()
+
+
+_xla_cpu_workaround()
+
 __version__ = "0.1.0"

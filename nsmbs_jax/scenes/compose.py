@@ -45,7 +45,7 @@ class SceneOptions:
             raise InputError("solver iterations must be >= 1")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Scene:
     """A compiled robot + object scene and the indices an episode needs (host-side, numpy)."""
 
@@ -87,8 +87,17 @@ class Scene:
     def genome_size(self) -> int:
         return self.robot.genome_size
 
+    @property
+    def start_key(self) -> int:
+        return self.model.key("start").id
+
     def initial_qpos(self) -> np.ndarray:
-        return self.model.qpos0.copy()
+        return self.model.key_qpos[self.start_key].copy()
+
+    def reset(self, data) -> None:
+        """Puts ``data`` at the start of an episode (key frame "start")."""
+        import mujoco
+        mujoco.mj_resetDataKeyframe(self.model, data, self.start_key)
 
 
 def _body_subtree(model, root):
@@ -200,9 +209,6 @@ def _build_spec(robot: RobotSpec, obj: ObjectSpec, options: SceneOptions) -> muj
                 for g1 in spec.body(mb).geoms:
                     for g2 in spec.body(pb).geoms:
                         spec.add_pair(geomname1=g1.name, geomname2=g2.name, condim=1)
-    # start pose as the reference configuration
-    for name, q in zip(robot.arm_joints, robot.start_pose):
-        spec.joint(name).ref = 0.0
     return spec
 
 
@@ -240,16 +246,17 @@ def build_scene(robot: str, obj: str, options: SceneOptions = SceneOptions()) ->
     jid = [model.joint(n).id for n in rspec.arm_joints]
     arm_act = np.array([model.actuator(f"act_{n}").id for n in rspec.arm_joints])
     grip_act = np.array([model.actuator(f"act_{n}").id for n in rspec.gripper.joints])
-    # start pose in qpos0 and the key frame
-    qpos0 = model.qpos0.copy()
+    # start pose as the "start" key frame (qpos0 stays the kinematic reference of the joints)
+    qpos = model.qpos0.copy()
     for j, q in zip(jid, rspec.start_pose):
-        qpos0[model.jnt_qposadr[j]] = q
+        qpos[model.jnt_qposadr[j]] = q
     for name, o in zip(rspec.gripper.joints, rspec.gripper.open):
-        qpos0[model.jnt_qposadr[model.joint(name).id]] = o
-    model.qpos0[:] = qpos0
+        qpos[model.jnt_qposadr[model.joint(name).id]] = o
     ctrl = np.zeros(model.nu)
     ctrl[arm_act] = rspec.start_pose
     ctrl[grip_act] = rspec.gripper.open
+    spec.add_key(name="start", qpos=qpos.tolist(), ctrl=ctrl.tolist())
+    model = spec.compile()
     geom_class = model.geom_contype.copy().astype(np.int32)
     geom_part = -np.ones(model.ngeom, np.int32)
     if ospec.has_parts:

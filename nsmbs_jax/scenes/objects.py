@@ -15,8 +15,7 @@ import numpy as np
 
 from ..errors import InputError
 
-BOX, SPHERE, CAPSULE, ELLIPSOID = (mujoco.mjtGeom.mjGEOM_BOX, mujoco.mjtGeom.mjGEOM_SPHERE,
-                                   mujoco.mjtGeom.mjGEOM_CAPSULE, mujoco.mjtGeom.mjGEOM_ELLIPSOID)
+BOX, SPHERE, CAPSULE = mujoco.mjtGeom.mjGEOM_BOX, mujoco.mjtGeom.mjGEOM_SPHERE, mujoco.mjtGeom.mjGEOM_CAPSULE
 MUG_PARTS = ("inner", "outer", "bottom", "handle")
 
 
@@ -82,10 +81,10 @@ def build_mug(body, n_sides: int = 8):
 
 
 def build_pin(body):
-    """Miniature bowling pin, 13 cm tall, 7 cm wide, standing on a small flat foot."""
+    """Miniature bowling pin, 13 cm tall, 7 cm wide (capsule belly, neck and head) standing on a small flat foot."""
     rgba = (0.95, 0.95, 0.95, 1)
     _geom(body, "pin_foot", BOX, (0.018, 0.018, 0.003), (0, 0, 0.003), mass=0.01, rgba=rgba)
-    _geom(body, "pin_belly", ELLIPSOID, (0.035, 0.035, 0.042), (0, 0, 0.046), mass=0.07, rgba=rgba)
+    _geom(body, "pin_belly", CAPSULE, (0.035, 0.01), (0, 0, 0.047), mass=0.07, rgba=rgba)
     _geom(body, "pin_neck", CAPSULE, (0.014, 0.012), (0, 0, 0.093), mass=0.01, rgba=(0.8, 0.1, 0.1, 1))
     _geom(body, "pin_head", SPHERE, (0.02,), (0, 0, 0.11), mass=0.01, rgba=rgba)
 

@@ -1,0 +1,111 @@
+"""The evaluator contract: ``evaluate(genomes [B, G]) -> Outcome`` on either backend.
+
+``make_evaluator(robot, object, backend=...)`` returns an :class:`Evaluator` whose ``__call__``
+runs a batch. With ``backend="mjx"`` the call is a pure JAX function (``Evaluator.pure``) that a
+search can call inside its own ``jit``; with ``backend="native"`` it runs MuJoCo's C rollouts on
+host threads (controls and outcomes are still computed by the same JAX functions).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from .errors import InputError
+from .outcome import Outcome, batch_outcome
+from .policy import PolicyParams, batch_controls
+from .rollout.record import Record
+from .scenes import SceneOptions, build_scene
+
+BACKENDS = ("native", "mjx")
+
+
+def default_backend() -> str:
+    """``mjx`` when JAX sees an accelerator, else ``native``."""
+    return "mjx" if jax.default_backend() in ("gpu", "tpu", "cuda", "rocm") else "native"
+
+
+@dataclass
+class Evaluator:
+    scene: object
+    policy: PolicyParams
+    backend: str
+    threads: int | None = None
+    chunk: int = 64
+
+    def __post_init__(self):
+        s = self.scene
+        self._outcome = jax.jit(lambda rec, tg: batch_outcome(rec, tg, s.n_steps, s.options.timestep, s.obj.has_parts))
+        self._controls = jax.jit(lambda g: batch_controls(g, self.policy))
+        if self.backend == "native":
+            from .rollout.native import NativeEvaluator
+            self._native = NativeEvaluator(s, threads=self.threads)
+        else:
+            from .rollout.mjx_backend import make_rollout
+            self._rollout = jax.vmap(make_rollout(s))
+            self._jit_pure = jax.jit(self.pure)
+
+    @property
+    def genome_size(self) -> int:
+        return self.scene.genome_size
+
+    def check(self, genomes) -> np.ndarray:
+        g = np.asarray(genomes, dtype=np.float64)
+        if g.ndim != 2 or g.shape[1] != self.genome_size:
+            raise InputError(f"genomes must have shape [B, {self.genome_size}] for {self.scene.robot.name} "
+                             f"(3 x {self.scene.n_dof} waypoint genes + 1 gripper gene), got {list(g.shape)}")
+        if not np.isfinite(g).all() or (np.abs(g) > 1).any():
+            raise InputError("genome values must be finite and within [-1, 1]")
+        return g
+
+    def pure(self, genomes) -> Outcome:
+        """MJX only: jittable ``genomes [B, G] -> Outcome``, evaluated in fixed chunks (B % chunk == 0),
+        so an episode's result does not depend on the batch it came in."""
+        if self.backend != "mjx":
+            raise RuntimeError("Evaluator.pure is the MJX path; the native backend runs on host threads")
+        B = genomes.shape[0]
+        c = min(self.chunk, B)
+        if B % c:
+            raise ValueError(f"batch {B} is not a multiple of the chunk {c}")
+        ctrl, tg = batch_controls(genomes.astype(jnp.float32), self.policy)
+        ctrl = ctrl.reshape((B // c, c) + ctrl.shape[1:])
+        rec = jax.lax.map(self._rollout, ctrl)
+        rec = jax.tree.map(lambda x: x.reshape((B,) + x.shape[2:]), rec)
+        s = self.scene
+        return batch_outcome(rec, tg, s.n_steps, s.options.timestep, s.obj.has_parts)
+
+    def records(self, genomes) -> tuple[Record, np.ndarray]:
+        """Per-step records and t_grasp for a batch (for tests, replay and export)."""
+        g = self.check(genomes)
+        ctrl, tg = self._controls(jnp.asarray(g))
+        if self.backend == "native":
+            return self._native.run(np.asarray(ctrl)), np.asarray(tg)
+        return jax.tree.map(np.asarray, jax.jit(self._rollout)(ctrl)), np.asarray(tg)
+
+    def __call__(self, genomes) -> Outcome:
+        g = self.check(genomes)
+        if self.backend == "native":
+            ctrl, tg = self._controls(jnp.asarray(g))
+            rec = self._native.run(np.asarray(ctrl))
+            return self._outcome(jax.tree.map(jnp.asarray, rec), tg)
+        B = g.shape[0]
+        c = min(self.chunk, B)
+        pad = (-B) % c
+        gp = np.concatenate([g, np.repeat(g[:1], pad, axis=0)]) if pad else g
+        out = self._jit_pure(jnp.asarray(gp, jnp.float32))
+        return jax.tree.map(lambda x: x[:B], out)
+
+
+def make_evaluator(robot: str, obj: str, backend: str | None = None, *, threads: int | None = None,
+                   interpolation: str = "cubic", options: SceneOptions = SceneOptions(), chunk: int = 64) -> Evaluator:
+    """Builds the evaluator of a robot/object scene on ``backend`` (default: :func:`default_backend`)."""
+    backend = backend or default_backend()
+    if backend not in BACKENDS:
+        raise InputError(f"unknown backend '{backend}' (known: {', '.join(BACKENDS)})")
+    if threads is not None and threads < 1:
+        raise InputError(f"threads must be >= 1, got {threads}")
+    scene = build_scene(robot, obj, options)
+    return Evaluator(scene=scene, policy=PolicyParams.from_scene(scene, interpolation), backend=backend,
+                     threads=threads, chunk=chunk)

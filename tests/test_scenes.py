@@ -1,0 +1,117 @@
+"""Scenes: kinematics against the URDFs, SPEC's limits and poses, physics at rest, collision budget."""
+import itertools
+
+import mujoco
+import numpy as np
+import pytest
+
+from nsmbs_jax.scenes import OBJECTS, ROBOTS, build_scene, candidate_pairs, get_robot
+from nsmbs_jax.scenes.urdf_import import import_urdf, load_urdf
+
+SCENES = list(itertools.product(ROBOTS, OBJECTS))
+
+# SPEC §2 reference values
+SPEC_LIMITS = {
+    "baxter": [(-1.70168, 1.70168), (-2.147, 1.047), (-3.05418, 3.05418), (-0.05, 2.618), (-3.059, 3.059),
+               (-1.5708, 2.094), (-3.059, 3.059)],
+    "kuka_iiwa14": [(-2.96706, 2.96706), (-2.0944, 2.0944)] * 3 + [(-3.05433, 3.05433)],
+    # Softbank's published values (qibullet pepper.urdf)
+    "pepper": [(-0.514872, 0.514872), (-2.08567, 2.08567), (0.00872665, 1.56207), (-2.08567, 2.08567),
+               (-1.56207, -0.00872665), (-1.82387, 1.82387)],
+}
+SPEC_START = {"baxter": [-0.08, -1.0, -1.19, 1.94, 0.67, 1.03, -0.50], "kuka_iiwa14": [0.0] * 7}
+# candidate collision pairs per scene: a budget that fails when someone adds an expensive pair
+PAIR_BUDGET = {
+    "baxter": {"cube": 47, "sphere": 47, "mug": 147, "pin": 62, "gamepad": 72},
+    "kuka_iiwa14": {"cube": 34, "sphere": 34, "mug": 214, "pin": 61, "gamepad": 79},
+    "pepper": {"cube": 44, "sphere": 44, "mug": 384, "pin": 95, "gamepad": 129},
+}
+PRIMITIVES = {mujoco.mjtGeom.mjGEOM_BOX, mujoco.mjtGeom.mjGEOM_SPHERE, mujoco.mjtGeom.mjGEOM_CAPSULE,
+              mujoco.mjtGeom.mjGEOM_CYLINDER, mujoco.mjtGeom.mjGEOM_PLANE, mujoco.mjtGeom.mjGEOM_ELLIPSOID}
+
+
+@pytest.mark.parametrize("robot", list(ROBOTS))
+def test_forward_kinematics_match_urdf(robot):
+    """yourdfpy (URDF) and MuJoCo (generated MJCF) agree for every link at 100 random configurations."""
+    spec = get_robot(robot)
+    urdf = load_urdf(spec.urdf_path)
+    model = import_urdf(spec.urdf_path).compile()
+    data = mujoco.MjData(model)
+    rng = np.random.default_rng(0)
+    worst_p, worst_r = 0.0, 0.0
+    for _ in range(100):
+        q = {j: rng.uniform(urdf.joint_map[j].limit.lower, urdf.joint_map[j].limit.upper) for j in urdf.actuated_joint_names}
+        urdf.update_cfg(np.array([q[j] for j in urdf.actuated_joint_names]))
+        for j, v in q.items():
+            data.qpos[model.jnt_qposadr[model.joint(j).id]] = v
+        mujoco.mj_kinematics(model, data)
+        for link in urdf.link_map:
+            T = urdf.get_transform(link, urdf.base_link)
+            b = model.body(link).id
+            worst_p = max(worst_p, np.abs(T[:3, 3] - data.xpos[b]).max())
+            R = T[:3, :3].T @ data.xmat[b].reshape(3, 3)
+            worst_r = max(worst_r, np.linalg.norm(R - np.eye(3)))  # ~ rotation angle for small angles
+    assert worst_p < 1e-5 and worst_r < 1e-5, (worst_p, worst_r)
+
+
+@pytest.mark.parametrize("robot", list(ROBOTS))
+def test_limits_and_start_pose_equal_spec(robot):
+    scene = build_scene(robot, "cube")
+    np.testing.assert_allclose(np.stack([scene.arm_lower, scene.arm_upper], 1), SPEC_LIMITS[robot], atol=1e-5)
+    if robot in SPEC_START:
+        np.testing.assert_allclose(scene.robot.start_pose, SPEC_START[robot])
+    assert scene.genome_size == 3 * len(SPEC_LIMITS[robot]) + 1
+    start = np.array(scene.robot.start_pose)
+    assert np.all(start >= scene.arm_lower) and np.all(start <= scene.arm_upper)
+
+
+def _origins(robot, q=None):
+    spec = get_robot(robot)
+    model = import_urdf(spec.urdf_path).compile()
+    data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)
+    return model, data
+
+
+def test_published_dimensions():
+    m, d = _origins("kuka_iiwa14")
+    z = {n: d.xpos[m.body(f"lbr_iiwa_link_{n}").id][2] for n in range(8)}
+    assert z[2] - z[0] == pytest.approx(0.36, abs=1e-6)  # base to shoulder
+    assert z[4] - z[2] == pytest.approx(0.42, abs=1e-6)  # shoulder to elbow
+    assert z[6] - z[4] == pytest.approx(0.40, abs=1e-6)  # elbow to wrist
+    assert z[7] - z[6] == pytest.approx(0.081, abs=1e-6)  # wrist to flange (link 7 frame)
+    m, d = _origins("baxter")
+    p = lambda n: d.xpos[m.body(n).id]
+    assert np.linalg.norm(p("left_lower_shoulder") - p("left_upper_shoulder")) == pytest.approx(np.hypot(0.069, 0.27035), abs=1e-6)
+    assert np.linalg.norm(p("left_lower_elbow") - p("left_upper_elbow")) == pytest.approx(np.hypot(0.069, 0.26242), abs=1e-6)
+    assert np.linalg.norm(p("left_hand") - p("left_wrist")) == pytest.approx(0.11355, abs=1e-6)
+    m, d = _origins("pepper")
+    p = lambda n: d.xpos[m.body(n).id]
+    assert np.linalg.norm(p("LElbow") - p("LBicep")) == pytest.approx(np.linalg.norm([0.1812, 0.015, 0.00013]), abs=1e-6)
+    assert np.linalg.norm(p("l_wrist") - p("LForeArm")) == pytest.approx(0.15, abs=1e-6)
+    assert p("torso")[2] == pytest.approx(0.334 + 0.268 + 0.079, abs=1e-6)
+
+
+@pytest.mark.parametrize("robot,obj", SCENES)
+def test_scene_at_rest(robot, obj):
+    """Compiles; only primitives collide; object and robot stay put for 2 s; 1000 steps stay finite;
+    candidate collision pairs stay within the recorded budget."""
+    scene = build_scene(robot, obj)
+    m = scene.model
+    colliding = (m.geom_contype != 0) | (m.geom_conaffinity != 0)
+    assert all(mujoco.mjtGeom(t) in PRIMITIVES for t in m.geom_type[colliding])
+    n_pairs = len(candidate_pairs(m))
+    assert n_pairs <= PAIR_BUDGET[robot][obj], f"{n_pairs} candidate pairs, budget {PAIR_BUDGET[robot][obj]}"
+    d = mujoco.MjData(m)
+    scene.reset(d)
+    mujoco.mj_forward(m, d)
+    p0, q0 = d.xpos[scene.object_body].copy(), d.qpos[scene.arm_qpos_adr].copy()
+    for k in range(1000):
+        mujoco.mj_step(m, d)
+        if k == int(2.0 / m.opt.timestep) - 1:
+            assert np.linalg.norm(d.xpos[scene.object_body] - p0) < 1e-3
+            assert np.abs(d.qpos[scene.arm_qpos_adr] - q0).max() < 1e-3
+    assert np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all()
+    assert d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number == 0
+    # object on the table, robot not touching anything it should not at the start
+    assert d.xpos[scene.object_body][2] == pytest.approx(scene.robot.table_center[2], abs=2e-3)
