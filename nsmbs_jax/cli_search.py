@@ -1,5 +1,128 @@
-"""Sub-commands of ``nsmbs`` that evaluate genomes and run searches (filled in as they land)."""
+"""Sub-commands of ``nsmbs`` that evaluate genomes, run searches and report on them."""
+from __future__ import annotations
+
+import json
+import os
+
+import numpy as np
+
+from .errors import InputError
+
+
+def _cmd_evaluate(args):
+    from .evaluate import make_evaluator
+    from .outcome import COMPONENTS, STYLES
+
+    if not os.path.isfile(args.genomes):
+        raise InputError(f"genome file not found: {args.genomes}")
+    try:
+        g = np.load(args.genomes)
+    except Exception as exc:
+        raise InputError(f"cannot read {args.genomes} as a .npy array: {str(exc).splitlines()[0]}") from None
+    if g.ndim == 1:
+        g = g[None]
+    ev = make_evaluator(args.robot, args.object, args.backend, threads=args.threads)
+    out = ev(g)
+    d = {k: np.asarray(v).tolist() for k, v in vars(out).items()}
+    for i in range(g.shape[0]):
+        el = ",".join(c for c, m in zip(COMPONENTS, d["masks"][i]) if m) or "-"
+        print(f"{i:4d} success={int(d['success'][i])} valid={int(d['valid'][i])} style={STYLES[d['style'][i]]:7s} "
+              f"eligible={el:11s} t_touch={d['t_touch'][i]} t_grasp={d['t_grasp'][i]} energy={d['energy'][i]:.1f}")
+    if args.json:
+        d.update(robot=args.robot, object=args.object, backend=ev.backend, styles=list(STYLES), components=list(COMPONENTS))
+        tmp = args.json + ".tmp"
+        with open(tmp, "w") as fh:
+            json.dump(d, fh)
+        os.replace(tmp, args.json)
+
+
+def _run_config(args):
+    from .runs import RunConfig
+    from .search import SearchConfig
+
+    over = dict(robot=args.robot, object=args.object, algo=args.algo, seeds=args.seeds, seed=args.seed,
+                generations=args.generations, backend=args.backend, threads=args.threads,
+                checkpoint_every=args.checkpoint_every)
+    if args.config:
+        return RunConfig.from_file(args.config, **over)
+    over = {k: v for k, v in over.items() if v is not None}
+    s = {k: getattr(args, k) for k in ("mu", "lam", "k") if getattr(args, k) is not None}
+    algo = over.get("algo", "nsmbs")
+    return RunConfig(search=SearchConfig(algo=algo, **s), **over)
+
+
+def _print_summary(s, out):
+    a = s["aggregate"]
+    fs = a["first_success_generation"]["mean"]
+    print(f"{s['algo']} {s['robot']}/{s['object']} {s['generations']} generations x {len(s['seeds'])} seeds ({s['backend']}): "
+          f"repertoire {a['successes']['mean']:.1f} +- {a['successes']['std']:.1f}, "
+          f"coverage {100 * a['coverage']['mean']:.1f} %, sample efficiency {100 * a['sample_efficiency']['mean']:.2f} %, "
+          f"successful runs {100 * a['successful_run_rate']:.0f} %, first success gen {('%.0f' % fs) if fs is not None else '-'}"
+          f"  -> {out}")
+
+
+def _cmd_run(args):
+    from .runs import run
+
+    cfg = _run_config(args)
+    out = args.out or os.path.join("runs", f"{cfg.robot}-{cfg.object}-{cfg.algo}")
+    s = run(cfg, out, overwrite=args.overwrite, progress=not args.quiet)
+    _print_summary(s, out)
+
+
+def _cmd_resume(args):
+    from .runs import run
+    from .runs.config import RunConfig  # noqa: F401 (validation happens inside run)
+
+    s = run(None, args.dir, resume=True, generations=args.generations, progress=not args.quiet)
+    _print_summary(s, args.dir)
+
+
+def _cmd_report(args):
+    from .report.figures import report
+
+    paths = report(args.dirs, args.output)
+    for p in paths:
+        print(f"wrote {p}")
 
 
 def add_commands(sub):
+    s = sub.add_parser("evaluate", help="evaluate genomes (.npy, [B, G]) on a robot/object scene")
+    s.add_argument("--robot", required=True)
+    s.add_argument("--object", required=True)
+    s.add_argument("--genomes", required=True)
+    s.add_argument("--backend", choices=None)
+    s.add_argument("--threads", type=int)
+    s.add_argument("--json", help="write the full outcome here")
+    s.set_defaults(func=_cmd_evaluate)
+
+    s = sub.add_parser("run", help="run a search (NSMBS or a baseline) and write its run directory")
+    s.add_argument("--robot")
+    s.add_argument("--object")
+    s.add_argument("--algo")
+    s.add_argument("--seeds", type=int)
+    s.add_argument("--seed", type=int)
+    s.add_argument("--generations", type=int)
+    s.add_argument("--backend")
+    s.add_argument("--threads", type=int)
+    s.add_argument("--mu", type=int)
+    s.add_argument("--lam", type=int)
+    s.add_argument("--k", type=int)
+    s.add_argument("--checkpoint-every", type=int, dest="checkpoint_every")
+    s.add_argument("--config", help="TOML or JSON file with RunConfig fields (command-line values win)")
+    s.add_argument("--out", help="run directory (default runs/<robot>-<object>-<algo>)")
+    s.add_argument("--overwrite", action="store_true", help="replace an existing run directory")
+    s.add_argument("--quiet", action="store_true", help="no progress bar")
+    s.set_defaults(func=_cmd_run)
+
+    s = sub.add_parser("resume", help="continue a run directory from its latest good checkpoint")
+    s.add_argument("dir")
+    s.add_argument("--generations", type=int, help="new target generation count")
+    s.add_argument("--quiet", action="store_true")
+    s.set_defaults(func=_cmd_resume)
+
+    s = sub.add_parser("report", help="figures and tables from one or more run directories")
+    s.add_argument("dirs", nargs="+")
+    s.add_argument("-o", "--output", required=True, help="folder for figures/ and the tables")
+    s.set_defaults(func=_cmd_report)
     return sub

@@ -87,7 +87,7 @@ def episode_outcome(rec, t_grasp, n_steps: int, dt: float, has_parts: bool):
     comps = jnp.concatenate([b1, b2, b3, b4])
     masks = jnp.stack([valid, valid & touched, success, success])
     comps = jnp.where(jnp.isfinite(comps), comps, 0.0)
-    energy = jnp.where(valid, jnp.sum(rec.effort[:T]), 0.0)
+    energy = jnp.where(valid, rec.effort[last], 0.0)  # the record's effort is cumulative
     style = jnp.where(success & has_parts, style_of(rec.parts[last]), 0)
     return Outcome(components=comps, masks=masks, success=success, valid=valid, energy=energy,
                    t_touch=t_touch.astype(jnp.int32), t_grasp=t_grasp.astype(jnp.int32), style=style.astype(jnp.int32),

@@ -36,7 +36,8 @@ def make_rollout(scene):
     d0 = mjx.make_data(mx)
     d0 = d0.replace(qpos=jnp.asarray(scene.initial_qpos()), ctrl=jnp.asarray(scene.ctrl_open))
 
-    def one_step(d, u):
+    def one_step(carry, u):
+        d, energy = carry
         d = d.replace(ctrl=u)
         d = mjx.step(mx, d)
         c = d._impl.contact
@@ -46,11 +47,11 @@ def make_rollout(scene):
         rec = Record(obj_pos=d.xpos[obj], ee_pos=d.xpos[ee], ee_quat=d.xquat[ee], touch=flags["touch"], pen=flags["pen"],
                      obj_table=flags["obj_table"], obj_floor=flags["obj_floor"], robot_table=flags["robot_table"],
                      self_contact=flags["self_contact"], parts=flags["parts"].astype(jnp.int32),
-                     effort=jnp.abs(d.actuator_force).sum(), finite=finite)
-        return d, rec
+                     effort=energy + jnp.abs(d.actuator_force).sum(), finite=finite)
+        return (d, rec.effort), rec
 
     def rollout(ctrl):
-        _, rec = jax.lax.scan(one_step, d0, ctrl)
+        _, rec = jax.lax.scan(one_step, (d0, jnp.zeros(())), ctrl)
         return rec._replace(finite=jnp.cumprod(rec.finite.astype(jnp.int32)).astype(bool))
 
     return rollout

@@ -90,7 +90,7 @@ class NativeEvaluator:
             for k in range(4):
                 parts |= np.where(cols[i + k][..., 0] > 0, 1 << k, 0).astype(np.int32)
             i += 4
-        effort = np.abs(np.concatenate(cols[i:i + m.nu], axis=-1)).sum(-1)
+        effort = np.cumsum(np.abs(np.concatenate(cols[i:i + m.nu], axis=-1)).sum(-1), axis=1)
         clock = cols[i + m.nu][..., 0]
         N = sd.shape[1]
         expect = np.arange(N) * m.opt.timestep

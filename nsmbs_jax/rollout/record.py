@@ -23,7 +23,7 @@ class Record(NamedTuple):
     robot_table: jnp.ndarray  # [B, N] some robot geom touches the table
     self_contact: jnp.ndarray  # [B, N] disallowed robot self-contact
     parts: jnp.ndarray  # [B, N] bit k set: the hand touches mug part k (inner, outer, bottom, handle)
-    effort: jnp.ndarray  # [B, N] sum over actuators of |actuator force|
+    effort: jnp.ndarray  # [B, N] running sum over steps 0..k and actuators of |actuator force| (energy)
     finite: jnp.ndarray  # [B, N] the simulation state is finite and was not reset
 
 

@@ -1,0 +1,162 @@
+"""``nsmbs report``: the paper's figures and a table from run directories."""
+from __future__ import annotations
+
+import csv
+import json
+import os
+from collections import defaultdict
+
+import numpy as np
+
+from ..errors import InputError
+
+
+def load_run(d: str) -> dict:
+    try:
+        with open(os.path.join(d, "summary.json")) as fh:
+            summary = json.load(fh)
+    except FileNotFoundError:
+        raise InputError(f"{d} is not a finished run directory (no summary.json)") from None
+    except json.JSONDecodeError as exc:
+        raise InputError(f"{d}/summary.json is corrupt: {exc}") from None
+    curves = defaultdict(dict)
+    mp = os.path.join(d, "metrics.jsonl")
+    if os.path.exists(mp):
+        with open(mp) as fh:
+            for line in fh:
+                try:
+                    m = json.loads(line)
+                except json.JSONDecodeError:
+                    continue
+                curves[m["seed"]][m["generation"]] = m["generation_sample_efficiency"]
+    return {"dir": d, "summary": summary, "curves": curves}
+
+
+def _label(s, labels_need_scene):
+    return f"{s['algo']}" + (f"\n{s['robot']}/{s['object']}" if labels_need_scene else "")
+
+
+def report(dirs, out: str) -> list[str]:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    runs = [load_run(d) for d in dirs]
+    scenes = {(r["summary"]["robot"], r["summary"]["object"]) for r in runs}
+    need_scene = len(scenes) > 1
+    groups = defaultdict(list)
+    for r in runs:
+        groups[_label(r["summary"], need_scene)].append(r)
+    fig_dir = os.path.join(out, "figures")
+    os.makedirs(fig_dir, exist_ok=True)
+    written = []
+
+    def per_seed(key, scale=1.0):
+        return {g: [s[key] * scale for r in rs for s in r["summary"]["seeds"] if s[key] is not None] for g, rs in groups.items()}
+
+    def boxplot(data, title, ylabel, name):
+        fig, ax = plt.subplots(figsize=(max(4, 1.3 * len(data)), 3.6))
+        labels = list(data)
+        ax.boxplot([data[k] if data[k] else [np.nan] for k in labels], tick_labels=labels)
+        ax.set_title(title)
+        ax.set_ylabel(ylabel)
+        ax.grid(alpha=0.3)
+        fig.tight_layout()
+        p = os.path.join(fig_dir, name)
+        fig.savefig(p, dpi=120)
+        plt.close(fig)
+        written.append(p)
+
+    boxplot(per_seed("coverage", 100), "Diversity coverage of B4", "coverage (% of 1000 cells)", "coverage.png")
+    boxplot(per_seed("sample_efficiency", 100), "Sample efficiency", "successful evaluations (%)", "sample_efficiency.png")
+    boxplot(per_seed("first_success_generation"), "First success (successful runs only)", "generation", "first_success.png")
+
+    fig, ax = plt.subplots(figsize=(6, 3.6))
+    for g, rs in groups.items():
+        mats = []
+        for r in rs:
+            for seed, c in r["curves"].items():
+                gens = sorted(k for k in c if k > 0)
+                mats.append([c[k] for k in gens])
+        if not mats:
+            continue
+        n = min(len(m) for m in mats)
+        a = 100 * np.array([m[:n] for m in mats])
+        w = max(1, n // 20)
+        kern = np.ones(w) / w
+        mean = np.convolve(a.mean(0), kern, mode="same")
+        std = np.convolve(a.std(0), kern, mode="same")
+        x = np.arange(1, n + 1)
+        ax.plot(x, mean, label=g.replace("\n", " "))
+        ax.fill_between(x, mean - std, mean + std, alpha=0.2)
+    ax.set_xlabel("generation")
+    ax.set_ylabel("successful children (%)")
+    ax.set_title("Sample efficiency per generation")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    p = os.path.join(fig_dir, "sample_efficiency_per_generation.png")
+    fig.savefig(p, dpi=120)
+    plt.close(fig)
+    written.append(p)
+
+    fig, ax = plt.subplots(figsize=(max(4, 1.3 * len(groups)), 3.4))
+    rates = {g: 100 * np.mean([s["successes"] > 0 for r in rs for s in r["summary"]["seeds"]]) for g, rs in groups.items()}
+    ax.bar(list(rates), list(rates.values()), color="tab:green")
+    ax.set_ylim(0, 105)
+    ax.set_ylabel("runs with a grasp (%)")
+    ax.set_title("Successful run rate")
+    fig.tight_layout()
+    p = os.path.join(fig_dir, "successful_run_rate.png")
+    fig.savefig(p, dpi=120)
+    plt.close(fig)
+    written.append(p)
+
+    mug = {g: rs for g, rs in groups.items() if rs[0]["summary"]["object"] == "mug"}
+    if mug:
+        from ..outcome import STYLES
+        fig, ax = plt.subplots(figsize=(max(4, 1.3 * len(mug)), 3.4))
+        bottom = np.zeros(len(mug))
+        for st in STYLES[1:]:
+            v = np.array([np.mean([r["summary"]["aggregate"].get("style_shares", {}).get(st, 0) for r in rs]) * 100 for rs in mug.values()])
+            ax.bar(list(mug), v, bottom=bottom, label=st)
+            bottom += v
+        ax.set_ylabel("share of successful grasps (%)")
+        ax.set_title("Mug grasp styles")
+        ax.legend(fontsize=7)
+        fig.tight_layout()
+        p = os.path.join(fig_dir, "mug_styles.png")
+        fig.savefig(p, dpi=120)
+        plt.close(fig)
+        written.append(p)
+
+    rows = []
+    for g, rs in groups.items():
+        seeds = [s for r in rs for s in r["summary"]["seeds"]]
+        fs = [s["first_success_generation"] for s in seeds if s["first_success_generation"] is not None]
+        rows.append({"group": g.replace("\n", " "), "runs": len(seeds),
+                     "generations": rs[0]["summary"]["generations"],
+                     "repertoire_mean": np.mean([s["successes"] for s in seeds]), "repertoire_std": np.std([s["successes"] for s in seeds]),
+                     "coverage_pct": 100 * np.mean([s["coverage"] for s in seeds]),
+                     "sample_efficiency_pct": 100 * np.mean([s["sample_efficiency"] for s in seeds]),
+                     "successful_run_rate_pct": 100 * np.mean([s["successes"] > 0 for s in seeds]),
+                     "first_success_generation": np.mean(fs) if fs else None})
+    csv_p = os.path.join(out, "table.csv")
+    with open(csv_p, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    md_p = os.path.join(out, "table.md")
+    with open(md_p, "w") as fh:
+        fh.write("| " + " | ".join(rows[0]) + " |\n|" + "---|" * len(rows[0]) + "\n")
+        for r in rows:
+            fh.write("| " + " | ".join(_fmt(v) for v in r.values()) + " |\n")
+    return written + [csv_p, md_p]
+
+
+def _fmt(v):
+    if v is None:
+        return "-"
+    if isinstance(v, float):
+        return f"{v:.2f}"
+    return str(v)

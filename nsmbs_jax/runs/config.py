@@ -1,0 +1,86 @@
+"""Run configuration: everything needed to reproduce a run (frozen, JSON/TOML round-trip)."""
+from __future__ import annotations
+
+import dataclasses
+import json
+from dataclasses import dataclass, field
+
+from ..errors import InputError
+from ..search.config import SearchConfig
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    """One run: a robot, an object, an algorithm, ``seeds`` seeds run together, ``generations`` long.
+
+    ``seed`` is the first seed; run i uses jax.random.PRNGKey(seed + i).
+    """
+
+    robot: str = "kuka_iiwa14"
+    object: str = "cube"
+    algo: str = "nsmbs"
+    seeds: int = 1
+    seed: int = 0
+    generations: int = 20
+    backend: str | None = None  # None: mjx with an accelerator, native without
+    threads: int | None = None
+    interpolation: str = "cubic"
+    checkpoint_every: int = 10
+    search: SearchConfig = field(default_factory=SearchConfig)
+
+    def __post_init__(self):
+        from ..evaluate import BACKENDS
+        from ..policy import INTERPOLATIONS
+        from ..scenes import get_object, get_robot
+        get_robot(self.robot)
+        get_object(self.object)
+        if self.seeds < 1:
+            raise InputError(f"seeds must be >= 1, got {self.seeds}")
+        if self.generations < 0:
+            raise InputError(f"generations must be >= 0, got {self.generations}")
+        if self.checkpoint_every < 1:
+            raise InputError(f"checkpoint_every must be >= 1, got {self.checkpoint_every}")
+        if self.backend is not None and self.backend not in BACKENDS:
+            raise InputError(f"unknown backend '{self.backend}' (known: {', '.join(BACKENDS)})")
+        if self.threads is not None and self.threads < 1:
+            raise InputError(f"threads must be >= 1, got {self.threads}")
+        if self.interpolation not in INTERPOLATIONS:
+            raise InputError(f"unknown interpolation '{self.interpolation}' (known: {', '.join(INTERPOLATIONS)})")
+        if self.search.algo != self.algo:
+            object.__setattr__(self, "search", dataclasses.replace(self.search, algo=self.algo))
+
+    def to_dict(self) -> dict:
+        d = {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.name != "search"}
+        d["search"] = self.search.to_dict()
+        return d
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "RunConfig":
+        d = dict(d)
+        known = {f.name for f in dataclasses.fields(cls)}
+        unknown = set(d) - known - {"versions"}
+        if unknown:
+            raise InputError(f"unknown config keys: {', '.join(sorted(unknown))}")
+        d.pop("versions", None)
+        s = d.pop("search", {}) or {}
+        sknown = {f.name for f in dataclasses.fields(SearchConfig)}
+        if set(s) - sknown:
+            raise InputError(f"unknown search config keys: {', '.join(sorted(set(s) - sknown))}")
+        s.setdefault("algo", d.get("algo", "nsmbs"))
+        try:
+            return cls(search=SearchConfig(**s), **d)
+        except TypeError as exc:
+            raise InputError(f"bad config: {exc}") from None
+
+    @classmethod
+    def from_file(cls, path: str, **overrides) -> "RunConfig":
+        import tomllib
+        try:
+            with open(path, "rb") as fh:
+                d = tomllib.load(fh) if path.endswith(".toml") else json.load(fh)
+        except FileNotFoundError:
+            raise InputError(f"config file not found: {path}") from None
+        except Exception as exc:
+            raise InputError(f"malformed config file {path}: {exc}") from None
+        d.update({k: v for k, v in overrides.items() if v is not None})
+        return cls.from_dict(d)

@@ -1,0 +1,299 @@
+"""``run(config, out_dir)``: a search with its run directory, progress bar, checkpoints and exact resume.
+
+Run directory:
+  config.json      the RunConfig plus versions and the backend actually used
+  metrics.jsonl    one line per seed per generation (cumulative values)
+  summary.json     per seed and aggregated metrics
+  repertoire.npz   every successful evaluation (append-only chunks, see runs.repertoire)
+  checkpoints/     orbax checkpoints every ``checkpoint_every`` generations, at the end, on SIGINT/SIGTERM
+"""
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import signal
+import sys
+import time
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from ..errors import InputError
+from . import checkpoint, repertoire
+from .config import RunConfig
+from .metrics import N_CELLS, aggregate, quaternion_cell, summarize_seed
+
+
+def _versions():
+    from importlib.metadata import version
+    out = {}
+    for p in ("nsmbs_jax", "jax", "jaxlib", "mujoco", "mujoco-mjx", "numpy"):
+        try:
+            out[p] = version(p)
+        except Exception:
+            out[p] = None
+    out["python"] = sys.version.split()[0]
+    out["jax_backend"] = jax.default_backend()
+    return out
+
+
+def _atomic_json(path, obj):
+    tmp = path + ".tmp"
+    with open(tmp, "w") as fh:
+        json.dump(obj, fh, indent=1)
+    os.replace(tmp, path)
+
+
+class _Host:
+    """Host-side accumulators per seed (checkpointed with the state)."""
+
+    def __init__(self, n):
+        self.evaluations = np.zeros(n, np.int64)
+        self.successes = np.zeros(n, np.int64)
+        self.init_successes = np.zeros(n, np.int64)
+        self.init_evaluations = np.zeros(n, np.int64)
+        self.cells = np.zeros((n, N_CELLS), bool)
+        self.first = -np.ones(n, np.int64)
+        self.styles = np.zeros((n, 5), np.int64)
+
+    def tree(self):
+        return dict(vars(self))
+
+    def load(self, tree):
+        for k, v in tree.items():
+            setattr(self, k, np.asarray(v))
+
+
+class _Stop:
+    def __init__(self):
+        self.flag = False
+        self._old = {}
+
+    def __enter__(self):
+        for s in (signal.SIGINT, signal.SIGTERM):
+            try:
+                self._old[s] = signal.signal(s, self._handler)
+            except ValueError:  # not the main thread
+                pass
+        return self
+
+    def _handler(self, signum, frame):
+        self.flag = True
+
+    def __exit__(self, *exc):
+        for s, h in self._old.items():
+            signal.signal(s, h)
+
+
+def _prepare_dir(out_dir, resume, overwrite):
+    if resume:
+        if not os.path.isfile(os.path.join(out_dir, "config.json")):
+            raise InputError(f"nothing to resume: {out_dir} has no config.json")
+        return
+    if os.path.exists(out_dir) and os.listdir(out_dir):
+        if not overwrite:
+            raise InputError(f"run directory {out_dir} exists and is not empty: use --resume to continue it or --overwrite to replace it")
+        shutil.rmtree(out_dir)
+    os.makedirs(out_dir, exist_ok=True)
+
+
+def run(config: RunConfig, out_dir: str, *, resume: bool = False, overwrite: bool = False, progress: bool = True,
+        generations: int | None = None, stop_after: int | None = None) -> dict:
+    """Runs (or resumes) ``config`` in ``out_dir``; returns the summary (also in summary.json).
+
+    ``generations`` overrides the target when resuming; ``stop_after`` stops (with a checkpoint)
+    after that many generations of this call, as an interruption would (for tests).
+    """
+    from ..evaluate import default_backend, make_evaluator
+    from ..search import make_search
+
+    if not resume and config is None:
+        raise InputError("a RunConfig is needed unless resuming")
+    if not resume:  # validate everything before the directory is touched
+        from ..evaluate import BACKENDS  # noqa: F401
+    _prepare_dir(out_dir, resume, overwrite)
+    cfg_path = os.path.join(out_dir, "config.json")
+    if resume:
+        with open(cfg_path) as fh:
+            stored = json.load(fh)
+        config = RunConfig.from_dict(stored)
+        if generations is not None:
+            import dataclasses
+            if generations < 0:
+                raise InputError(f"generations must be >= 0, got {generations}")
+            config = dataclasses.replace(config, generations=generations)
+    backend = config.backend or default_backend()
+    ev = make_evaluator(config.robot, config.object, backend, threads=config.threads, interpolation=config.interpolation)
+    search = make_search(config.search, ev)
+    R = config.seeds
+    seeds = np.arange(config.seed, config.seed + R)
+    keys = jax.vmap(jax.random.PRNGKey)(jnp.asarray(seeds))
+    host = _Host(R)
+    ck_dir = os.path.join(out_dir, "checkpoints")
+    met_path, rep_path = os.path.join(out_dir, "metrics.jsonl"), os.path.join(out_dir, "repertoire.npz")
+    is_mug = ev.scene.obj.has_parts
+
+    def record(gen, genomes, out):
+        """Bookkeeping of one generation's evaluations (genomes [R, n, G], outcome [R, n])."""
+        succ = np.asarray(out.success)
+        comps = np.asarray(out.components)
+        rows = {f: [] for f in repertoire.FIELDS}
+        lines = []
+        for i in range(R):
+            s = np.flatnonzero(succ[i])
+            n = succ.shape[1]
+            host.evaluations[i] += n
+            host.successes[i] += len(s)
+            if gen == 0:
+                host.init_evaluations[i] = n
+                host.init_successes[i] = len(s)
+            if len(s):
+                b4 = comps[i, s, 10:14]
+                host.cells[i, quaternion_cell(b4)] = True
+                if host.first[i] < 0:
+                    host.first[i] = gen
+                st = np.asarray(out.style)[i, s]
+                np.add.at(host.styles[i], st, 1)
+                rows["genome"].append(np.asarray(genomes)[i, s].astype(np.float32))
+                rows["b3"].append(comps[i, s, 7:10].astype(np.float32))
+                rows["b4"].append(b4.astype(np.float32))
+                rows["seed"].append(np.full(len(s), seeds[i], np.int32))
+                rows["generation"].append(np.full(len(s), gen, np.int32))
+                rows["energy"].append(np.asarray(out.energy)[i, s].astype(np.float32))
+                rows["style"].append(st.astype(np.int8))
+            den = host.evaluations[i] - host.init_evaluations[i]
+            lines.append({"seed": int(seeds[i]), "generation": int(gen), "evaluations": int(host.evaluations[i]),
+                          "successes": int(host.successes[i]), "coverage": float(host.cells[i].sum()) / N_CELLS,
+                          "sample_efficiency": float(host.successes[i] - host.init_successes[i]) / den if den else 0.0,
+                          "generation_successes": int(len(s)), "generation_sample_efficiency": float(len(s)) / n})
+        return rows, lines
+
+    def flush(g0, g1, rows_list, lines_list):
+        rows = {f: [x for r in rows_list for x in r[f]] for f in repertoire.FIELDS}
+        if rows["genome"]:
+            repertoire.append_chunk(rep_path, g0, g1, {f: np.concatenate(v) for f, v in rows.items()})
+        with open(met_path, "a") as fh:
+            for lines in lines_list:
+                for ln in lines:
+                    fh.write(json.dumps(ln) + "\n")
+
+    def save_ckpt(gen, states):
+        checkpoint.save(ck_dir, gen, {"state": states, "host": host.tree()})
+
+    start_gen = 0
+    if resume:
+        template_states = _state_template(search, keys)
+        g, tree = checkpoint.restore_latest(ck_dir, {"state": template_states, "host": host.tree()})
+        if g is None:
+            raise InputError(f"no usable checkpoint in {ck_dir}")
+        states = jax.tree.map(jnp.asarray, tree["state"])
+        host.load(tree["host"])
+        start_gen = g
+        _truncate_metrics(met_path, g)
+        repertoire.truncate(rep_path, g)
+    else:
+        meta = config.to_dict()
+        meta["backend"] = backend
+        meta["versions"] = _versions()
+        _atomic_json(cfg_path, meta)
+        states, genomes0, out0 = search.init(keys)
+        rows, lines = record(0, genomes0, out0)
+        flush(0, 0, [rows], [lines])
+        save_ckpt(0, states)
+
+    target = config.generations
+    bar = None
+    if progress and target > start_gen:
+        from tqdm.auto import tqdm
+        bar = tqdm(total=target, initial=start_gen, desc=f"{config.algo} {config.robot}/{config.object}", unit="gen",
+                   dynamic_ncols=True, file=sys.stderr)
+    gen = start_gen
+    chunk = 1 if backend == "native" else min(10, config.checkpoint_every)
+    t0, e0 = time.time(), int(host.evaluations.sum())
+    done_here = 0
+    with _Stop() as stop:
+        while gen < target and not stop.flag and (stop_after is None or done_here < stop_after):
+            n = min(chunk, target - gen, config.checkpoint_every - gen % config.checkpoint_every)
+            if stop_after is not None:
+                n = min(n, stop_after - done_here)
+            states, ch, out = search.steps(states, n)
+            rows_l, lines_l = [], []
+            for j in range(n):
+                rows, lines = record(gen + 1 + j, ch[j], jax.tree.map(lambda x: x[j], out))
+                rows_l.append(rows)
+                lines_l.append(lines)
+            flush(gen + 1, gen + n, rows_l, lines_l)
+            gen += n
+            done_here += n
+            if gen % config.checkpoint_every == 0 or gen == target:
+                save_ckpt(gen, states)
+            if bar is not None:
+                el = max(time.time() - t0, 1e-9)
+                bar.set_postfix(evals_s=f"{(host.evaluations.sum() - e0) / el:.1f}", successes=int(host.successes.sum()))
+                bar.update(n)
+        if gen % config.checkpoint_every and gen != target:
+            save_ckpt(gen, states)  # interrupted: keep what was done
+    if bar is not None:
+        bar.close()
+    summary = _summary(config, backend, seeds, host, is_mug, gen)
+    _atomic_json(os.path.join(out_dir, "summary.json"), summary)
+    return summary
+
+
+def _summary(config, backend, seeds, host, is_mug, gen):
+    per = []
+    for i, s in enumerate(seeds):
+        d = summarize_seed(host.successes[i], host.init_successes[i], host.evaluations[i], host.init_evaluations[i],
+                           host.cells[i].sum(), int(host.first[i]) if host.first[i] >= 0 else None)
+        d["seed"] = int(s)
+        d["evaluations"] = int(host.evaluations[i])
+        per.append(d)
+    styles = {k: int(host.styles[:, k].sum()) for k in range(1, 5)} if is_mug else None
+    return {"robot": config.robot, "object": config.object, "algo": config.algo, "backend": backend,
+            "generations": int(gen), "target_generations": config.generations, "complete": gen >= config.generations,
+            "seeds": per, "aggregate": aggregate(per, styles)}
+
+
+def _truncate_metrics(path, last_gen):
+    if not os.path.exists(path):
+        return
+    keep = []
+    with open(path) as fh:
+        for line in fh:
+            try:
+                d = json.loads(line)
+            except json.JSONDecodeError:
+                break  # a torn last line
+            if d["generation"] <= last_gen:
+                keep.append(line if line.endswith("\n") else line + "\n")
+    tmp = path + ".tmp"
+    with open(tmp, "w") as fh:
+        fh.writelines(keep)
+    os.replace(tmp, path)
+
+
+def _state_template(search, keys):
+    """Shapes/dtypes of the vmapped search state, without evaluating anything."""
+    from ..outcome import DESCRIPTOR_SIZE, Outcome
+    R, mu, G = keys.shape[0], search.cfg.mu, search.genome_size
+    f, b, i = jnp.float32, jnp.bool_, jnp.int32
+    S = jax.ShapeDtypeStruct
+    out = Outcome(components=S((R, mu, DESCRIPTOR_SIZE), f), masks=S((R, mu, 4), b), success=S((R, mu), b),
+                  valid=S((R, mu), b), energy=S((R, mu), f), t_touch=S((R, mu), i), t_grasp=S((R, mu), i),
+                  style=S((R, mu), i), touched=S((R, mu), b))
+    return jax.eval_shape(jax.vmap(search.algo.init), keys, S((R, mu, G), f), out)
+
+
+def sweep(configs, out_dir: str, *, overwrite: bool = False, progress: bool = True) -> list[dict]:
+    """Runs several configurations, each in ``out_dir/<robot>-<object>-<algo>``; returns the summaries.
+
+    Seeds of one configuration already run together (the runs axis of the search)."""
+    os.makedirs(out_dir, exist_ok=True)
+    out = []
+    for c in configs:
+        d = os.path.join(out_dir, f"{c.robot}-{c.object}-{c.algo}")
+        resume = os.path.isfile(os.path.join(d, "config.json")) and not overwrite
+        out.append(run(c, d, resume=resume, overwrite=overwrite, progress=progress))
+    return out

@@ -1,0 +1,28 @@
+"""Shared, cached evaluators (MJX compiles are slow on 2 cores: compile each scene once per session)."""
+import functools
+import json
+import os
+
+import numpy as np
+
+from nsmbs_jax.evaluate import make_evaluator
+
+FIXTURES = json.load(open(os.path.join(os.path.dirname(__file__), "fixtures", "grasps.json")))
+
+
+@functools.lru_cache(maxsize=None)
+def evaluator(robot, obj, backend, threads=2, chunk=2):
+    return make_evaluator(robot, obj, backend, threads=threads, chunk=chunk)
+
+
+def fixture_genomes(key):
+    f = FIXTURES[key]
+    return np.array([f["good"], f["near_miss"]])
+
+
+def hold_genome(robot, obj):
+    """A genome that holds the start pose (approximately) and never closes the gripper within T."""
+    ev = evaluator(robot, obj, "native")
+    s = ev.scene
+    start = 2 * (np.array(s.robot.start_pose) - s.arm_lower) / (s.arm_upper - s.arm_lower) - 1
+    return np.concatenate([start, start, start, [1.0]])

@@ -1,0 +1,131 @@
+"""The command line: real outputs, and one-line errors with exit code 2 on bad input."""
+import os
+import re
+import subprocess
+import sys
+
+import mujoco
+import numpy as np
+import pytest
+
+from nsmbs_jax.cli import main
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def err_line(capsys):
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("nsmbs: error: "), err
+    return err[0]
+
+
+def test_scenes_table(capsys):
+    assert main(["scenes"]) == 0
+    out = capsys.readouterr().out
+    for name in ("baxter", "kuka_iiwa14", "pepper", "cube", "mug", "gamepad", "left_s0", "LShoulderPitch"):
+        assert name in out
+
+
+def test_scene_writes_loadable_mjcf_and_png(tmp_path, capsys):
+    xml, png = str(tmp_path / "s.xml"), str(tmp_path / "s.png")
+    assert main(["scene", "baxter", "mug", "-o", xml, "--png", png, "--width", "160", "--height", "120"]) == 0
+    m = mujoco.MjModel.from_xml_path(xml)
+    assert m.body("mug_handle") and m.nu == 9
+    from PIL import Image
+    im = np.asarray(Image.open(png))
+    assert im.shape == (120, 160, 3) and im.std() > 5  # a real picture, not a blank frame
+
+
+@pytest.mark.parametrize("argv,pattern", [
+    (["scene", "r2d2", "cube", "-o", "X"], "unknown robot 'r2d2'"),
+    (["scene", "baxter", "teapot", "-o", "X"], "unknown object 'teapot'"),
+    (["scene", "baxter", "cube", "-o", "/no/such/dir/s.xml"], "output folder does not exist"),
+])
+def test_scene_bad_input(argv, pattern, capsys, tmp_path):
+    argv = [a.replace("X", str(tmp_path / "s.xml")) for a in argv]
+    assert main(argv) == 2
+    assert re.search(pattern, err_line(capsys))
+    assert not os.path.exists(tmp_path / "s.xml")
+
+
+GOOD_URDF = """<robot name="r"><link name="base"><collision><geometry><box size=".1 .1 .1"/></geometry></collision>
+<inertial><mass value="1"/><inertia ixx="1e-3" iyy="1e-3" izz="1e-3" ixy="0" ixz="0" iyz="0"/></inertial></link>
+<link name="tip"><collision><geometry><cylinder radius=".02" length=".2"/></geometry></collision>
+<inertial><mass value=".5"/><inertia ixx="1e-3" iyy="1e-3" izz="1e-3" ixy="0" ixz="0" iyz="0"/></inertial></link>
+<joint name="j" type="revolute"><parent link="base"/><child link="tip"/><origin xyz="0 0 .1"/><axis xyz="0 1 0"/>
+<limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"""
+
+
+def test_import_urdf(tmp_path, capsys):
+    src, out = tmp_path / "r.urdf", tmp_path / "r.xml"
+    src.write_text(GOOD_URDF)
+    assert main(["import-urdf", str(src), "-o", str(out), "--ee-link", "tip", "--finger-link", "tip"]) == 0
+    m = mujoco.MjModel.from_xml_path(str(out))
+    assert m.njnt == 1 and m.site("ee") and m.geom_type[m.geom_bodyid == m.body("tip").id][0] == mujoco.mjtGeom.mjGEOM_CAPSULE
+
+
+@pytest.mark.parametrize("kind,pattern", [
+    ("malformed", "malformed URDF"),
+    ("missing_mesh", "missing mesh"),
+    ("unknown_link", "unknown link 'nolink'"),
+    ("missing_file", "URDF file not found"),
+])
+def test_import_urdf_bad_input(kind, pattern, tmp_path, capsys):
+    src, out = tmp_path / "r.urdf", tmp_path / "r.xml"
+    out.write_text("previous content")  # must not be clobbered
+    argv = ["import-urdf", str(src), "-o", str(out)]
+    if kind == "malformed":
+        src.write_text(GOOD_URDF[:200])
+    elif kind == "missing_mesh":
+        src.write_text(GOOD_URDF.replace('<box size=".1 .1 .1"/>', '<mesh filename="package://r/meshes/base.stl"/>'))
+    elif kind == "unknown_link":
+        src.write_text(GOOD_URDF)
+        argv += ["--ee-link", "nolink"]
+    assert main(argv) == 2
+    assert re.search(pattern, err_line(capsys))
+    assert out.read_text() == "previous content"
+
+
+def test_evaluate_command(tmp_path, capsys):
+    from helpers import FIXTURES, fixture_genomes
+    key = sorted(FIXTURES)[0]
+    r, o = key.split("/")
+    g = tmp_path / "g.npy"
+    np.save(g, fixture_genomes(key))
+    js = tmp_path / "o.json"
+    assert main(["evaluate", "--robot", r, "--object", o, "--genomes", str(g), "--backend", "native", "--threads", "2", "--json", str(js)]) == 0
+    lines = capsys.readouterr().out.strip().splitlines()
+    assert len(lines) == 2 and "success=1" in lines[0] and "success=0" in lines[1]
+    import json
+    d = json.load(open(js))
+    assert d["success"] == [True, False] and len(d["components"][0]) == 14
+    np.save(g, np.zeros((2, 7)))
+    assert main(["evaluate", "--robot", r, "--object", o, "--genomes", str(g), "--backend", "native"]) == 2
+    assert "shape [B, " in err_line(capsys)
+
+
+def test_run_bad_config_exit_2(tmp_path, capsys):
+    d = tmp_path / "run"
+    assert main(["run", "--robot", "kuka_iiwa14", "--object", "cube", "--mu", "10", "--k", "10", "--out", str(d)]) == 2
+    assert "k (10) must be smaller" in err_line(capsys)
+    assert not d.exists()
+    assert main(["run", "--algo", "bogus", "--out", str(d)]) == 2
+    assert "unknown algorithm" in err_line(capsys)
+    assert main(["resume", str(tmp_path / "nothing")]) == 2
+    assert "nothing to resume" in err_line(capsys)
+
+
+def test_readme_commands_match_ci():
+    readme = open(os.path.join(ROOT, "README.md")).read()
+    ci = open(os.path.join(ROOT, ".ci", "run")).read()
+    blocks = re.findall(r"```(?:bash|sh)\n(.*?)```", readme, re.S)
+    setup = [b.strip() for b in blocks if "pip install" in b]
+    assert len(setup) == 2, "the README has exactly two set-up commands"
+    test_cmd = [b for b in setup if "pytest" in b][0]
+    assert test_cmd in ci, "the CI runs the README's test command"
+    assert "nsmbs run" in [b for b in setup if "pytest" not in b][0]
+
+
+def test_console_script_installed():
+    out = subprocess.run([sys.executable, "-m", "nsmbs_jax.cli", "--help"], capture_output=True, text=True)
+    assert out.returncode == 0 and "evaluate" in out.stdout and "resume" in out.stdout

@@ -1,0 +1,138 @@
+"""The evaluator on both backends: grasp fixtures, agreement, determinism, robustness, bad input."""
+import itertools
+
+import jax
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from helpers import FIXTURES, evaluator, fixture_genomes, hold_genome
+from nsmbs_jax.errors import InputError
+from nsmbs_jax.evaluate import make_evaluator
+from nsmbs_jax.scenes import OBJECTS, ROBOTS
+
+FIX = sorted(FIXTURES)
+NO_FIXTURE = sorted(f"{r}/{o}" for r, o in itertools.product(ROBOTS, OBJECTS) if f"{r}/{o}" not in FIXTURES)
+
+
+@pytest.mark.parametrize("key", FIX)
+def test_fixture_native(key):
+    r, o = key.split("/")
+    out = evaluator(r, o, "native")(fixture_genomes(key))
+    assert np.asarray(out.success).tolist() == [True, False]
+    assert np.asarray(out.masks)[0].all()
+    assert bool(out.valid[1]) and bool(out.touched[1]) == FIXTURES[key]["near_miss_touches"]
+    if o == "mug":
+        assert int(out.style[0]) > 0  # a successful mug grasp has a style
+
+
+@pytest.mark.timeout(600)
+@pytest.mark.parametrize("key", FIX)
+def test_fixture_mjx_agrees_with_native(key):
+    r, o = key.split("/")
+    g = fixture_genomes(key)
+    nat = evaluator(r, o, "native")(g)
+    mj = evaluator(r, o, "mjx")(g)
+    assert np.asarray(mj.success).tolist() == np.asarray(nat.success).tolist() == [True, False]
+    np.testing.assert_allclose(np.asarray(mj.components[:, :3]), np.asarray(nat.components[:, :3]), atol=0.01)
+
+
+@pytest.mark.parametrize("key", NO_FIXTURE)
+def test_pairs_without_fixture_are_declared(key):
+    """Pairs with no committed grasp: the scripted search found none (see the issue notes)."""
+    assert key not in FIXTURES and key in {f"{r}/{o}" for r, o in itertools.product(ROBOTS, OBJECTS)}
+
+
+@pytest.mark.timeout(900)
+@pytest.mark.parametrize("robot,obj", list(itertools.product(ROBOTS, OBJECTS)))
+def test_mjx_scene_stays_finite_and_at_rest(robot, obj):
+    """1000+ MJX steps of every scene (the whole episode of a hold-still genome) stay finite and the
+    object stays put; native agrees."""
+    g = hold_genome(robot, obj)[None].repeat(2, 0)
+    mj = evaluator(robot, obj, "mjx")(g)
+    nat = evaluator(robot, obj, "native")(g)
+    assert bool(mj.valid[0]) and bool(nat.valid[0])
+    assert np.abs(np.asarray(mj.components[0, :2])).max() < 0.002
+    np.testing.assert_allclose(np.asarray(mj.components[0, :3]), np.asarray(nat.components[0, :3]), atol=0.002)
+
+
+def test_native_deterministic_across_threads_and_batch():
+    key = FIX[0]
+    r, o = key.split("/")
+    rng = np.random.default_rng(0)
+    g = np.concatenate([fixture_genomes(key), rng.uniform(-1, 1, (5, fixture_genomes(key).shape[1]))])
+    a = make_evaluator(r, o, "native", threads=1)(g)
+    b = make_evaluator(r, o, "native", threads=2)(g[::-1])
+    c = make_evaluator(r, o, "native", threads=2)(g[:1])
+    for x, y in zip(jax.tree.leaves(a), jax.tree.leaves(b)):
+        np.testing.assert_array_equal(np.asarray(x), np.asarray(y)[::-1])
+    for x, y in zip(jax.tree.leaves(a), jax.tree.leaves(c)):
+        np.testing.assert_array_equal(np.asarray(x)[:1], np.asarray(y))
+
+
+@pytest.mark.timeout(600)
+def test_mjx_deterministic_across_batch_size():
+    key = "kuka_iiwa14/cube" if "kuka_iiwa14/cube" in FIXTURES else FIX[0]
+    r, o = key.split("/")
+    g = fixture_genomes(key)
+    ev = evaluator(r, o, "mjx")
+    a, b = ev(g), ev(np.concatenate([g, g, g[:1]]))
+    for x, y in zip(jax.tree.leaves(a), jax.tree.leaves(b)):
+        np.testing.assert_array_equal(np.asarray(x), np.asarray(y)[:2])
+        np.testing.assert_array_equal(np.asarray(x), np.asarray(y)[2:4])
+
+
+@settings(max_examples=3, deadline=None)
+@given(st.integers(0, 2**31 - 1))
+def test_eligibility_rules_on_random_genomes(seed):
+    ev = evaluator("kuka_iiwa14", "mug", "native")
+    g = np.random.default_rng(seed).uniform(-1, 1, (16, ev.genome_size))
+    o = jax.tree.map(np.asarray, ev(g))
+    m = o.masks
+    assert (m[:, 0] == o.valid).all()
+    assert (m[:, 1] == (o.valid & o.touched)).all()
+    assert (m[:, 2] == o.success).all() and (m[:, 3] == o.success).all()
+    assert (~o.success | (o.touched & o.valid)).all()
+    assert (o.t_touch[o.touched] >= 0).all() and (o.t_touch[~o.touched & o.valid] == -1).all()
+    assert np.isfinite(o.components).all()
+    q = o.components[:, 3:7]
+    assert (q[:, 0] >= 0).all()
+
+
+def test_unstable_episode_is_invalid_and_leaves_neighbours_alone():
+    """Huge servo gains (a test copy of the model) blow one episode up: invalid, no exception, and
+    the other episodes of its batch are identical to a clean run of them."""
+    import copy
+
+    import jax.numpy as jnp
+    from mujoco import rollout as mj_rollout
+
+    ev = evaluator("kuka_iiwa14", "cube", "native")
+    nat = ev._native
+    g = np.random.default_rng(1).uniform(-1, 1, (3, ev.genome_size))
+    clean = ev(g)
+    hot = copy.deepcopy(nat.model)
+    hot.actuator_gainprm[:, 0] *= 1e7
+    hot.actuator_biasprm[:, 1] *= 1e7
+    hot.actuator_forcerange[:] *= 1e7
+    hot.dof_armature[:] = 0
+    ctrl, tg = ev._controls(jnp.asarray(g))
+    init = np.repeat(nat.initial_state[None], 3, 0)
+    _, sd = mj_rollout.rollout([nat.model, hot, nat.model], nat._datas, init, np.asarray(ctrl, np.float64),
+                               initial_warmstart=np.zeros((3, nat.model.nv)))
+    out = ev._outcome(jax.tree.map(jnp.asarray, nat.parse(sd)), tg)
+    assert not bool(out.valid[1]) and not np.asarray(out.masks)[1].any()
+    for x, y in zip(jax.tree.leaves(clean), jax.tree.leaves(out)):
+        np.testing.assert_array_equal(np.asarray(x)[[0, 2]], np.asarray(y)[[0, 2]])
+
+
+def test_bad_genomes_and_backend():
+    ev = evaluator("kuka_iiwa14", "cube", "native")
+    with pytest.raises(InputError, match=r"shape \[B, 22\]"):
+        ev(np.zeros((2, 5)))
+    with pytest.raises(InputError, match=r"within \[-1, 1\]"):
+        ev(np.full((1, 22), 1.5))
+    with pytest.raises(InputError, match="unknown backend"):
+        make_evaluator("kuka_iiwa14", "cube", "cuda-magic")
+    with pytest.raises(InputError, match="unknown robot"):
+        make_evaluator("r2d2", "cube", "native")

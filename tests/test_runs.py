@@ -1,0 +1,126 @@
+"""Runs: run directory format, exact resume (interrupt, kill -9, corrupt checkpoint), bad config, report."""
+import json
+import os
+import shutil
+
+import numpy as np
+import pytest
+
+from nsmbs_jax.errors import InputError
+from nsmbs_jax.runs import RunConfig, run
+from nsmbs_jax.runs.repertoire import load_repertoire
+from nsmbs_jax.search import SearchConfig
+
+
+def small(backend="native", **kw):
+    base = dict(robot="kuka_iiwa14", object="gamepad", seeds=2, generations=4, checkpoint_every=2, threads=2,
+                backend=backend, search=SearchConfig(mu=12, lam=6, k=3, archive_size=50, archive_add=3))
+    base.update(kw)
+    return RunConfig(**base)
+
+
+def contents(d):
+    with open(os.path.join(d, "summary.json")) as fh:
+        s = json.load(fh)
+    with open(os.path.join(d, "metrics.jsonl")) as fh:
+        m = fh.read()
+    return s, m, load_repertoire(os.path.join(d, "repertoire.npz"))
+
+
+def same(a, b):
+    assert a[0] == b[0]
+    assert a[1] == b[1]
+    for k in a[2]:
+        np.testing.assert_array_equal(a[2][k], b[2][k])
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory):
+    d = str(tmp_path_factory.mktemp("ref") / "run")
+    run(small(), d, progress=False)
+    return d
+
+
+def test_run_directory_format(reference):
+    for f in ("config.json", "metrics.jsonl", "summary.json", "repertoire.npz", "checkpoints"):
+        assert os.path.exists(os.path.join(reference, f)) or f == "repertoire.npz"
+    cfg = json.load(open(os.path.join(reference, "config.json")))
+    assert cfg["backend"] == "native" and cfg["versions"]["mujoco"] and cfg["search"]["mu"] == 12
+    lines = [json.loads(x) for x in open(os.path.join(reference, "metrics.jsonl"))]
+    assert len(lines) == 2 * 5  # 2 seeds x generations 0..4
+    for k in ("seed", "generation", "evaluations", "successes", "coverage", "sample_efficiency"):
+        assert k in lines[0]
+    last = [x for x in lines if x["generation"] == 4]
+    assert all(x["evaluations"] == 12 + 4 * 6 for x in last)
+    s = json.load(open(os.path.join(reference, "summary.json")))
+    assert s["complete"] and len(s["seeds"]) == 2 and "successful_run_rate" in s["aggregate"]
+    assert all(k in s["seeds"][0] for k in ("successes", "coverage", "sample_efficiency", "first_success_generation"))
+
+
+def test_interrupt_then_resume_is_exact(reference, tmp_path):
+    d = str(tmp_path / "run")
+    run(small(), d, progress=False, stop_after=1)  # as Ctrl-C after one generation
+    assert not json.load(open(os.path.join(d, "summary.json")))["complete"]
+    run(None, d, resume=True, progress=False)
+    same(contents(reference), contents(d))
+
+
+def test_kill_between_checkpoints_then_resume_is_exact(reference, tmp_path):
+    d = str(tmp_path / "run")
+    run(small(), d, progress=False, stop_after=3)
+    shutil.rmtree(os.path.join(d, "checkpoints", "0000003"))  # as kill -9: gen 3 written, never checkpointed
+    run(None, d, resume=True, progress=False)
+    same(contents(reference), contents(d))
+
+
+def test_corrupt_checkpoint_falls_back(reference, tmp_path, capsys):
+    d = str(tmp_path / "run")
+    run(small(), d, progress=False, stop_after=3)
+    ck = os.path.join(d, "checkpoints", "0000003")
+    for root, _, files in os.walk(ck):
+        for f in files:
+            with open(os.path.join(root, f), "wb") as fh:
+                fh.write(b"garbage")
+    run(None, d, resume=True, progress=False)
+    err = capsys.readouterr().err
+    assert "corrupt or partial" in err and err.count("\n") >= 1
+    same(contents(reference), contents(d))
+
+
+def test_resume_extends_generations(reference, tmp_path):
+    d = str(tmp_path / "run")
+    shutil.copytree(reference, d)
+    s = run(None, d, resume=True, generations=6, progress=False)
+    assert s["generations"] == 6 and s["complete"]
+
+
+@pytest.mark.timeout(900)
+def test_mjx_resume_is_exact(tmp_path):
+    a, b = str(tmp_path / "a"), str(tmp_path / "b")
+    cfg = small("mjx", seeds=1, generations=2, checkpoint_every=1, object="cube")
+    run(cfg, a, progress=False)
+    run(cfg, b, progress=False, stop_after=1)
+    run(None, b, resume=True, progress=False)
+    same(contents(a), contents(b))
+
+
+def test_bad_configs_write_nothing(tmp_path, reference):
+    d = str(tmp_path / "new")
+    for bad in (dict(robot="r2d2"), dict(algo="bogus"), dict(backend="tpu9"), dict(seeds=0), dict(generations=-1)):
+        with pytest.raises(InputError):
+            run(small(**bad), d, progress=False)
+    with pytest.raises(InputError):
+        RunConfig(search=SearchConfig(mu=10, k=10))
+    assert not os.path.exists(d)
+    before = sorted(os.listdir(reference))
+    with pytest.raises(InputError, match="--resume"):
+        run(small(), reference, progress=False)
+    assert sorted(os.listdir(reference)) == before
+
+
+def test_report(reference, tmp_path):
+    from nsmbs_jax.report.figures import report
+    paths = report([reference], str(tmp_path / "rep"))
+    names = {os.path.basename(p) for p in paths}
+    assert {"coverage.png", "sample_efficiency.png", "sample_efficiency_per_generation.png", "table.md", "table.csv"} <= names
+    assert all(os.path.getsize(p) > 100 for p in paths)
