@@ -87,6 +87,8 @@ def _cmd_report(args):
 
 
 def add_commands(sub):
+    sub.add_parser("bench", help="throughput benchmark (nsmbs bench --help; results in benchmarks/RESULTS.md)", add_help=False)
+
     s = sub.add_parser("evaluate", help="evaluate genomes (.npy, [B, G]) on a robot/object scene")
     s.add_argument("--robot", required=True)
     s.add_argument("--object", required=True)

@@ -1,0 +1,203 @@
+"""Throughput of the evaluator and the search, side by side with raw ``mujoco.rollout``.
+
+    nsmbs bench --scenes kuka_iiwa14/cube --backends native --batches 64 256 --json out.json
+    python benchmarks/throughput.py ...   (the same)
+
+For each scene x backend x batch: evaluations/s and physics steps/s at the reference episode length
+(compile time apart), and - native - the same controls through raw ``mujoco.rollout`` on the plain
+scene model (no sensors, nothing of ours) in the same process: ``ratio_to_raw``. Then the search
+overhead of one paper-size generation (mu 100, lambda 50) and an end-to-end NSMBS run.
+Medians of ``--repeats`` timings; ours and raw are interleaved so the ratio survives a noisy machine.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import statistics
+import sys
+import time
+
+import numpy as np
+
+
+def _device():
+    import jax
+    d = jax.devices()[0]
+    return f"{d.platform}:{getattr(d, 'device_kind', '')}".strip(":") + f" ({os.cpu_count()} cpus, {platform.processor() or platform.machine()})"
+
+
+def bench_native(scene_key, batch, threads, repeats, steps=None):
+    import jax.numpy as jnp
+    import mujoco
+    from mujoco import rollout as mj_rollout
+
+    from nsmbs_jax.evaluate import make_evaluator
+    r, o = scene_key.split("/")
+    ev = make_evaluator(r, o, "native", threads=threads)
+    rng = np.random.default_rng(0)
+    g = rng.uniform(-1, 1, (batch, ev.genome_size))
+    ctrl, _ = ev._controls(jnp.asarray(g))
+    ctrl = np.asarray(ctrl, np.float64)
+    if steps:
+        ctrl = ctrl[:, :steps]
+    N = ctrl.shape[1]
+    scene = ev.scene
+    raw_model = scene.model  # the plain scene: no sensors
+    raw_datas = [mujoco.MjData(raw_model) for _ in range(threads)]
+    d = mujoco.MjData(raw_model)
+    scene.reset(d)
+    spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
+    st = np.zeros(mujoco.mj_stateSize(raw_model, spec))
+    mujoco.mj_getState(raw_model, d, st, spec)
+    init = np.repeat(st[None], batch, 0)
+    ev(g[:2])  # warm the jitted control/outcome functions
+    ours, raw = [], []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        mj_rollout.rollout(raw_model, raw_datas, init, ctrl, initial_warmstart=np.zeros((batch, raw_model.nv)))
+        raw.append(time.perf_counter() - t)
+        t = time.perf_counter()
+        if steps:
+            rec = ev._native.run(ctrl)
+        else:
+            ev(g)
+        ours.append(time.perf_counter() - t)
+    t_o, t_r = statistics.median(ours), statistics.median(raw)
+    return {"scene": scene_key, "backend": "native", "batch": batch, "threads": threads, "device": _device(),
+            "steps": N, "evals_per_s": batch / t_o, "steps_per_s": batch * N / t_o, "raw_steps_per_s": batch * N / t_r,
+            "ratio_to_raw": t_r / t_o, "compile_s": 0.0, "evals_per_s_per_thread": batch / t_o / threads}
+
+
+def bench_mjx(scene_key, batch, repeats, iterations=None, ls_iterations=None):
+    import jax
+    import jax.numpy as jnp
+
+    from nsmbs_jax.evaluate import make_evaluator
+    from nsmbs_jax.scenes import SceneOptions
+    r, o = scene_key.split("/")
+    opts = SceneOptions(**({"iterations": iterations, "ls_iterations": ls_iterations} if iterations else {}))
+    ev = make_evaluator(r, o, "mjx", options=opts, chunk=batch)
+    g = jnp.asarray(np.random.default_rng(0).uniform(-1, 1, (batch, ev.genome_size)), jnp.float32)
+    f = jax.jit(ev.pure)
+    t = time.perf_counter()
+    jax.block_until_ready(f(g))
+    comp = time.perf_counter() - t
+    times = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        jax.block_until_ready(f(g))
+        times.append(time.perf_counter() - t)
+    tm = statistics.median(times)
+    N = ev.scene.n_steps + ev.scene.n_hold
+    return {"scene": scene_key, "backend": "mjx", "batch": batch, "threads": None, "device": _device(), "steps": N,
+            "solver": f"{opts.iterations}/{opts.ls_iterations}", "evals_per_s": batch / tm, "steps_per_s": batch * N / tm,
+            "raw_steps_per_s": None, "ratio_to_raw": None, "compile_s": comp - tm}
+
+
+def bench_search(scene_key, backend, generations, seeds, threads=None):
+    """Wall time of ``generations`` NSMBS generations at paper sizes and the share outside physics."""
+    import jax
+
+    from nsmbs_jax.evaluate import make_evaluator
+    from nsmbs_jax.search import SearchConfig, make_search
+    r, o = scene_key.split("/")
+    ev = make_evaluator(r, o, backend, threads=threads, chunk=50 * seeds if backend == "mjx" else 64)
+    s = make_search(SearchConfig(), ev)
+    keys = jax.vmap(jax.random.PRNGKey)(jax.numpy.arange(seeds))
+    t = time.perf_counter()
+    st, _, _ = s.init(keys)
+    jax.block_until_ready(st)
+    st, _, _ = s.steps(st, 1)  # compile
+    jax.block_until_ready(st)
+    t_first = time.perf_counter() - t
+    t = time.perf_counter()
+    st, _, out = s.steps(st, generations)
+    jax.block_until_ready(out)
+    wall = time.perf_counter() - t
+    # search-only cost: ask + tell on the same state with a fixed outcome (no physics)
+    one = jax.tree.map(lambda x: x[-1], out)
+    ask, tell = s._ask, s._tell
+    st2, ch = ask(st)
+    jax.block_until_ready(tell(st2, ch, one))
+    reps = 20
+    t = time.perf_counter()
+    for _ in range(reps):
+        st2, ch = ask(st)
+        st3 = tell(st2, ch, one)
+    jax.block_until_ready(st3)
+    overhead = (time.perf_counter() - t) / reps
+    per_gen = wall / generations
+    return {"scene": scene_key, "backend": backend, "seeds": seeds, "generations": generations, "device": _device(),
+            "wall_s": wall, "per_generation_s": per_gen, "search_overhead_s": overhead,
+            "search_overhead_share": overhead / per_gen, "projected_1000_s": per_gen * 1000, "startup_s": t_first,
+            "evals_per_s": 50 * seeds / per_gen}
+
+
+def markdown(rows):
+    keys = ["scene", "backend", "batch", "threads", "solver", "evals_per_s", "steps_per_s", "raw_steps_per_s", "ratio_to_raw", "compile_s"]
+    out = ["| " + " | ".join(keys) + " |", "|" + "---|" * len(keys)]
+    for r in rows:
+        if "batch" not in r:
+            continue
+        out.append("| " + " | ".join(_f(r.get(k)) for k in keys) + " |")
+    srows = [r for r in rows if "wall_s" in r]
+    if srows:
+        k2 = ["scene", "backend", "seeds", "generations", "per_generation_s", "search_overhead_share", "projected_1000_s", "evals_per_s"]
+        out += ["", "| " + " | ".join(k2) + " |", "|" + "---|" * len(k2)]
+        out += ["| " + " | ".join(_f(r.get(k)) for k in k2) + " |" for r in srows]
+    return "\n".join(out)
+
+
+def _f(v):
+    if v is None:
+        return "-"
+    if isinstance(v, float):
+        return f"{v:,.3g}" if abs(v) < 100 else f"{v:,.0f}"
+    return str(v)
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--scenes", nargs="+", default=["kuka_iiwa14/cube"])
+    p.add_argument("--backends", nargs="+", default=["native"])
+    p.add_argument("--batches", nargs="+", type=int, default=[64])
+    p.add_argument("--threads", nargs="+", type=int, default=[1, 2])
+    p.add_argument("--repeats", type=int, default=3)
+    p.add_argument("--steps", type=int, default=None, help="cut episodes to this many steps (tiny runs)")
+    p.add_argument("--solver", nargs=2, type=int, action="append", help="mjx: solver iterations / line-search pair (repeatable; default: the scene's)")
+    p.add_argument("--search", type=int, default=0, help="also time this many NSMBS generations (paper sizes)")
+    p.add_argument("--search-seeds", type=int, default=1)
+    p.add_argument("--json")
+    p.add_argument("--markdown")
+    a = p.parse_args(argv)
+    import nsmbs_jax  # noqa: F401  (XLA flags before jax starts)
+    rows = []
+    for sc in a.scenes:
+        for be in a.backends:
+            for b in a.batches:
+                if be == "native":
+                    for th in a.threads:
+                        rows.append(bench_native(sc, b, th, a.repeats, a.steps))
+                        print(json.dumps(rows[-1]), flush=True)
+                else:
+                    for it in ([tuple(x) for x in a.solver] if a.solver else [None]):
+                        rows.append(bench_mjx(sc, b, a.repeats, *(it or (None, None))))
+                        print(json.dumps(rows[-1]), flush=True)
+            if a.search:
+                rows.append(bench_search(sc, be, a.search, a.search_seeds, threads=max(a.threads)))
+                print(json.dumps(rows[-1]), flush=True)
+    md = markdown(rows)
+    print(md)
+    if a.json:
+        with open(a.json, "w") as fh:
+            json.dump(rows, fh, indent=1)
+    if a.markdown:
+        with open(a.markdown, "w") as fh:
+            fh.write(md + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
