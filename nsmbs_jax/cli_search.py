@@ -86,7 +86,39 @@ def _cmd_report(args):
         print(f"wrote {p}")
 
 
+def _cmd_replay(args):
+    from .report.replay import replay
+
+    if args.dir is None and args.genome is None:
+        raise InputError("give a run directory (with --index) or --genome G.npy --robot R --object O")
+    out = replay(args.output, run_dir=args.dir, index=args.index, genome_file=args.genome, robot=args.robot,
+                 obj=args.object, fps=args.fps)
+    print(f"wrote {out}")
+
+
+def _cmd_export(args):
+    from .report.replay import export
+
+    shapes = export(args.dir, args.output, stride=args.stride)
+    print(f"wrote {args.output}: " + ", ".join(f"{k}{list(v)}" for k, v in shapes.items()))
+
+
 def add_commands(sub):
+    s = sub.add_parser("replay", help="render a repertoire entry or any genome headless (.mp4, .gif, .png strip)")
+    s.add_argument("dir", nargs="?")
+    s.add_argument("--index", type=int)
+    s.add_argument("--genome")
+    s.add_argument("--robot")
+    s.add_argument("--object")
+    s.add_argument("--fps", type=int, default=25)
+    s.add_argument("-o", "--output", required=True)
+    s.set_defaults(func=_cmd_replay)
+    s = sub.add_parser("export", help="successful trajectories of a run as one dataset file (.npz)")
+    s.add_argument("dir")
+    s.add_argument("-o", "--output", required=True)
+    s.add_argument("--stride", type=int, default=10, help="keep every stride-th step")
+    s.set_defaults(func=_cmd_export)
+
     sub.add_parser("bench", help="throughput benchmark (nsmbs bench --help; results in benchmarks/RESULTS.md)", add_help=False)
 
     s = sub.add_parser("evaluate", help="evaluate genomes (.npy, [B, G]) on a robot/object scene")

@@ -126,7 +126,8 @@ def run(config: RunConfig, out_dir: str, *, resume: bool = False, overwrite: boo
             config = dataclasses.replace(config, generations=generations)
     backend = config.backend or default_backend()
     ev = make_evaluator(config.robot, config.object, backend, threads=config.threads, interpolation=config.interpolation)
-    search = make_search(config.search, ev)
+    devs = jax.devices() if backend == "mjx" else []
+    search = make_search(config.search, ev, devices=devs if len(devs) > 1 and config.seeds % len(devs) == 0 else None)
     R = config.seeds
     seeds = np.arange(config.seed, config.seed + R)
     keys = jax.vmap(jax.random.PRNGKey)(jnp.asarray(seeds))

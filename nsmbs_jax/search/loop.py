@@ -24,11 +24,28 @@ def _unflat(tree, runs):
     return jax.tree.map(lambda x: x.reshape((runs, -1) + x.shape[1:]), tree)
 
 
+def _shard_map():
+    """shard_map without the replication check: runs are independent, nothing is replicated."""
+    import inspect
+    try:
+        from jax import shard_map
+    except ImportError:  # older jax
+        from jax.experimental.shard_map import shard_map
+    params = inspect.signature(shard_map).parameters
+    flag = "check_vma" if "check_vma" in params else "check_rep"
+    return lambda f, **kw: shard_map(f, **kw, **{flag: False})
+
+
 @dataclass
 class Search:
+    """``devices``: with the MJX evaluator and more than one device, the runs axis is split over a
+    1-D ``Mesh`` (``shard_map``): every device runs its share of the runs, ask -> evaluate -> tell,
+    with no communication; the number of runs must be a multiple of the device count."""
+
     cfg: SearchConfig
     evaluate: object  # an nsmbs_jax.evaluate.Evaluator (or any callable genomes -> Outcome with .pure)
     genome_size: int
+    devices: tuple = None
 
     def __post_init__(self):
         self.algo = ALGORITHMS[self.cfg.algo](self.cfg, self.genome_size)
@@ -38,9 +55,24 @@ class Search:
         self._ask = jax.jit(jax.vmap(a.ask))
         self._tell = jax.jit(jax.vmap(a.tell))
         self.pure = getattr(self.evaluate, "backend", "native") == "mjx"
+        self.mesh = None
         if self.pure:
-            self._step_pure = jax.jit(self._pure_step)
-            self._scan = jax.jit(self._pure_scan, static_argnums=1)
+            step, scan, init = self._pure_step, self._pure_scan, self._pure_init
+            devs = list(self.devices) if self.devices else []
+            if len(devs) > 1:
+                import numpy as np
+                from jax.sharding import Mesh, PartitionSpec as P
+                self.mesh = Mesh(np.array(devs), ("runs",))
+                sm = _shard_map()
+                step = sm(step, mesh=self.mesh, in_specs=P("runs"), out_specs=P("runs"))
+                init = sm(init, mesh=self.mesh, in_specs=P("runs"), out_specs=P("runs"))
+                inner = self._pure_scan
+                scan = lambda s, n: sm(lambda x: _swap(inner(x, n)), mesh=self.mesh, in_specs=P("runs"),
+                                       out_specs=P("runs"))(s)
+                scan = _unswap(scan)
+            self._step_pure = jax.jit(step)
+            self._scan = jax.jit(scan, static_argnums=1)
+            self._init_pure = jax.jit(init)
 
     # -- evaluation over the flattened runs axis ---------------------------------------------
     def _eval(self, genomes):
@@ -48,8 +80,21 @@ class Search:
         out = self.evaluate.pure(_flat(genomes)) if self.pure else self.evaluate(_flat(genomes))
         return _unflat(out, runs)
 
+    def _check_runs(self, n):
+        if self.mesh is not None and n % self.mesh.size:
+            from ..errors import InputError
+            raise InputError(f"{n} runs do not split evenly over {self.mesh.size} devices")
+
+    def _pure_init(self, keys):
+        skeys, genomes = jax.vmap(self.algo.init_genomes)(keys)
+        out = self._eval(genomes)
+        return jax.vmap(self.algo.init)(skeys, genomes, out), genomes, out
+
     def init(self, keys):
         """States [runs] after evaluating the initial populations, and that outcome [runs, mu]."""
+        self._check_runs(keys.shape[0])
+        if self.pure:
+            return self._init_pure(keys)
         skeys, genomes = self._init_genomes(keys)
         out = self._eval(genomes)
         return self._init(skeys, genomes, out), genomes, out
@@ -86,5 +131,20 @@ class Search:
         return states, jnp.stack(chs), jax.tree.map(lambda *x: jnp.stack(x), *outs)
 
 
-def make_search(cfg: SearchConfig, evaluate, genome_size: int | None = None) -> Search:
-    return Search(cfg=cfg, evaluate=evaluate, genome_size=genome_size or evaluate.genome_size)
+def _swap(res):
+    """scan output (state, (children [n, R, ...], out [n, R, ...])) -> runs axis first, for shard_map."""
+    st, (ch, out) = res
+    return st, (jnp.swapaxes(ch, 0, 1), jax.tree.map(lambda x: jnp.swapaxes(x, 0, 1), out))
+
+
+def _unswap(f):
+    def g(s, n):
+        st, (ch, out) = f(s, n)
+        return st, (jnp.swapaxes(ch, 0, 1), jax.tree.map(lambda x: jnp.swapaxes(x, 0, 1), out))
+    return g
+
+
+def make_search(cfg: SearchConfig, evaluate, genome_size: int | None = None, devices=None) -> Search:
+    """A :class:`Search`; ``devices`` (e.g. ``jax.devices()``) shards the runs axis over them (MJX only)."""
+    return Search(cfg=cfg, evaluate=evaluate, genome_size=genome_size or evaluate.genome_size,
+                  devices=tuple(devices) if devices is not None else None)

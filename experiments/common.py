@@ -1,0 +1,51 @@
+"""Shared command line of the experiment scripts: --generations --seeds --backend --out --quick."""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+from nsmbs_jax.runs import RunConfig, sweep  # noqa: E402
+from nsmbs_jax.search import SearchConfig  # noqa: E402
+
+QUICK = dict(generations=3, seeds=2, mu=12, lam=6, k=3)
+
+
+def parse(description, generations, seeds):
+    p = argparse.ArgumentParser(description=description)
+    p.add_argument("--generations", type=int, default=generations)
+    p.add_argument("--seeds", type=int, default=seeds)
+    p.add_argument("--backend", default=None, help="mjx or native (default: mjx with an accelerator)")
+    p.add_argument("--threads", type=int, default=None)
+    p.add_argument("--out", default=None)
+    p.add_argument("--quick", action="store_true", help=f"a smoke run: {QUICK}")
+    p.add_argument("--overwrite", action="store_true")
+    return p.parse_args()
+
+
+def configs(args, cells):
+    """RunConfigs for (robot, object, algo) cells with the paper's sizes, or the quick ones."""
+    q = args.quick
+    search = dict(mu=QUICK["mu"], lam=QUICK["lam"], k=QUICK["k"], archive_size=200) if q else {}
+    gens = QUICK["generations"] if q else args.generations
+    seeds = QUICK["seeds"] if q else args.seeds
+    return [RunConfig(robot=r, object=o, algo=a, seeds=seeds, generations=gens, backend=args.backend, threads=args.threads,
+                      checkpoint_every=max(1, min(50, gens)), search=SearchConfig(algo=a, **search)) for r, o, a in cells]
+
+
+def execute(name, args, cells):
+    out = args.out or os.path.join("runs", name + ("-quick" if args.quick else ""))
+    t = time.time()
+    summaries = sweep(configs(args, cells), out, overwrite=args.overwrite)
+    from nsmbs_jax.report.figures import report
+    dirs = [os.path.join(out, f"{r}-{o}-{a}") for r, o, a in cells]
+    paths = report(dirs, os.path.join(out, "report"))
+    print(f"\n{name}: {len(cells)} conditions in {time.time() - t:.0f} s -> {out}")
+    print(open(os.path.join(out, "report", "table.md")).read())
+    with open(os.path.join(out, "summaries.json"), "w") as fh:
+        json.dump(summaries, fh, indent=1)
+    return summaries, paths

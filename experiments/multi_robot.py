@@ -1,0 +1,10 @@
+"""Paper §V-A: NSMBS on the three robots with the mug (1000 generations, 10 seeds).
+
+Reproduces: repertoire sizes (13148 +- 4574 Baxter, 3490 +- 4706 Pepper, 3929 +- 2262 Kuka),
+coverage and sample efficiency per robot (Fig. 2), mug grasp-style shares (Fig. 3).
+"""
+from common import execute, parse
+
+if __name__ == "__main__":
+    args = parse(__doc__.splitlines()[0], generations=1000, seeds=10)
+    execute("multi_robot", args, [(r, "mug", "nsmbs") for r in ("baxter", "pepper", "kuka_iiwa14")])

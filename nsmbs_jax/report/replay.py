@@ -1,0 +1,106 @@
+"""Replay a genome headless (video, gif or frame strip) and export repertoires as learning datasets."""
+from __future__ import annotations
+
+import json
+import os
+
+import numpy as np
+
+from ..errors import InputError
+
+
+def _run_config(run_dir):
+    try:
+        with open(os.path.join(run_dir, "config.json")) as fh:
+            return json.load(fh)
+    except FileNotFoundError:
+        raise InputError(f"{run_dir} is not a run directory (no config.json)") from None
+
+
+def _repertoire(run_dir):
+    from ..runs.repertoire import load_repertoire
+    rep = load_repertoire(os.path.join(run_dir, "repertoire.npz"))
+    if rep["genome"].size == 0:
+        raise InputError(f"{run_dir} has an empty repertoire (no successful evaluation yet)")
+    return rep
+
+
+def replay_frames(robot, obj, genome, fps=25, width=640, height=480, interpolation="cubic"):
+    """Frames [F, H, W, 3] of one episode (T plus the hold second) of ``genome`` (native physics)."""
+    import jax.numpy as jnp
+    import mujoco
+
+    from ..evaluate import make_evaluator
+    from .render import FrameRenderer
+    ev = make_evaluator(robot, obj, "native", threads=1, interpolation=interpolation)
+    g = ev.check(np.asarray(genome)[None])
+    ctrl, _ = ev._controls(jnp.asarray(g))
+    ctrl = np.asarray(ctrl)[0]
+    m = ev.scene.model
+    d = mujoco.MjData(m)
+    ev.scene.reset(d)
+    every = max(1, int(round(1.0 / (fps * m.opt.timestep))))
+    frames = []
+    with FrameRenderer(m, height, width) as r:
+        for k in range(ctrl.shape[0]):
+            d.ctrl[:] = ctrl[k]
+            mujoco.mj_step(m, d)
+            if k % every == 0:
+                frames.append(r.frame(d))
+    return np.array(frames)
+
+
+def replay(output, *, run_dir=None, index=None, genome_file=None, robot=None, obj=None, fps=25):
+    from .render import save_frames
+    if run_dir is not None:
+        cfg = _run_config(run_dir)
+        rep = _repertoire(run_dir)
+        n = rep["genome"].shape[0]
+        if index is None or not 0 <= index < n:
+            raise InputError(f"--index must be in [0, {n - 1}] for {run_dir}")
+        genome, robot, obj, interp = rep["genome"][index], cfg["robot"], cfg["object"], cfg.get("interpolation", "cubic")
+    else:
+        if not (genome_file and robot and obj):
+            raise InputError("give a run directory with --index, or --genome G.npy with --robot and --object")
+        try:
+            genome = np.load(genome_file)
+        except Exception as exc:
+            raise InputError(f"cannot read {genome_file}: {str(exc).splitlines()[0]}") from None
+        genome = genome[index or 0] if genome.ndim == 2 else genome
+        interp = "cubic"
+    frames = replay_frames(robot, obj, genome, fps=fps, interpolation=interp)
+    save_frames(frames, output, fps=fps)
+    return output
+
+
+def export(run_dir, output, stride=10, chunk=64):
+    """Writes every successful trajectory of a run as one ``.npz`` for learning pipelines (schema: README)."""
+    import jax.numpy as jnp
+
+    from ..evaluate import make_evaluator
+    if stride < 1:
+        raise InputError(f"--stride must be >= 1, got {stride}")
+    cfg = _run_config(run_dir)
+    rep = _repertoire(run_dir)
+    ev = make_evaluator(cfg["robot"], cfg["object"], "native", threads=cfg.get("threads"), interpolation=cfg.get("interpolation", "cubic"))
+    s = ev.scene
+    G = rep["genome"].astype(np.float64)
+    tq, pos, quat, obj = [], [], [], []
+    for i in range(0, len(G), chunk):
+        g = G[i:i + chunk]
+        ctrl, _ = ev._controls(jnp.asarray(g))
+        rec, _ = ev.records(g)
+        tq.append(np.asarray(ctrl)[:, ::stride][:, :, s.arm_act].astype(np.float32))
+        pos.append(np.asarray(rec.ee_pos)[:, ::stride].astype(np.float32))
+        quat.append(np.asarray(rec.ee_quat)[:, ::stride].astype(np.float32))
+        obj.append(np.asarray(rec.obj_pos)[:, ::stride].astype(np.float32))
+    n_steps = np.asarray(ctrl).shape[1]
+    data = dict(genome=G.astype(np.float32), joint_targets=np.concatenate(tq), ee_pos=np.concatenate(pos),
+                ee_quat=np.concatenate(quat), object_pos=np.concatenate(obj),
+                t=(np.arange(0, n_steps, stride) * s.options.timestep).astype(np.float32),
+                seed=rep["seed"], generation=rep["generation"], style=rep["style"], energy=rep["energy"],
+                joint_names=np.array(s.robot.arm_joints), robot=np.array(cfg["robot"]), object=np.array(cfg["object"]))
+    tmp = output + ".tmp.npz"
+    np.savez_compressed(tmp, **data)
+    os.replace(tmp, output)
+    return {k: v.shape for k, v in data.items()}

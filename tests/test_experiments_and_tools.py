@@ -1,0 +1,68 @@
+"""The experiment scripts' quick versions, the benchmark at a tiny size, replay and export."""
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+@pytest.mark.timeout(1200)
+@pytest.mark.parametrize("script,n", [("multi_robot.py", 3), ("comparison.py", 7), ("objects.py", 5)])
+def test_quick_experiment(script, n, tmp_path):
+    out = tmp_path / "out"
+    r = subprocess.run([sys.executable, os.path.join(ROOT, "experiments", script), "--quick", "--backend", "native",
+                        "--threads", "2", "--out", str(out)], capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 0, r.stderr[-2000:]
+    summaries = json.load(open(out / "summaries.json"))
+    assert len(summaries) == n and all(s["complete"] for s in summaries)
+    assert (out / "report" / "table.md").exists() and (out / "report" / "figures" / "coverage.png").exists()
+
+
+def test_benchmark_runs_tiny(tmp_path):
+    from nsmbs_jax.bench import main
+    js = tmp_path / "b.json"
+    assert main(["--scenes", "kuka_iiwa14/cube", "--backends", "native", "--batches", "2", "--threads", "1",
+                 "--repeats", "1", "--steps", "20", "--json", str(js)]) == 0
+    rows = json.load(open(js))
+    for k in ("scene", "backend", "batch", "threads", "device", "evals_per_s", "steps_per_s", "raw_steps_per_s", "ratio_to_raw", "compile_s"):
+        assert k in rows[0]
+    assert rows[0]["steps_per_s"] > 0 and rows[0]["ratio_to_raw"] > 0
+
+
+@pytest.fixture(scope="module")
+def run_with_repertoire(tmp_path_factory):
+    """A run directory whose repertoire holds the committed Kuka + cube grasp fixture."""
+    from helpers import FIXTURES
+    from nsmbs_jax.runs import repertoire
+    d = tmp_path_factory.mktemp("rep")
+    g = np.array([FIXTURES["kuka_iiwa14/cube"]["good"]], np.float32)
+    json.dump({"robot": "kuka_iiwa14", "object": "cube", "interpolation": "cubic", "threads": 2}, open(d / "config.json", "w"))
+    repertoire.append_chunk(str(d / "repertoire.npz"), 0, 0, dict(genome=g, b3=np.zeros((1, 3)), b4=np.zeros((1, 4)),
+                            seed=np.zeros(1, np.int32), generation=np.zeros(1, np.int32), energy=np.zeros(1), style=np.zeros(1, np.int8)))
+    return d
+
+
+def test_export(run_with_repertoire, tmp_path):
+    from nsmbs_jax.report.replay import export
+    out = str(tmp_path / "ds.npz")
+    export(str(run_with_repertoire), out, stride=50)
+    d = np.load(out)
+    n_s = d["t"].shape[0]
+    assert d["joint_targets"].shape == (1, n_s, 7) and d["ee_pos"].shape == (1, n_s, 3) and d["ee_quat"].shape == (1, n_s, 4)
+    assert d["object_pos"][0, -1, 2] > d["object_pos"][0, 0, 2] + 0.05  # the exported grasp lifts the cube
+    assert list(d["joint_names"]) == ["J0", "J1", "J2", "J3", "J4", "J5", "J6"]
+
+
+def test_replay_png_strip(run_with_repertoire, tmp_path):
+    from PIL import Image
+
+    from nsmbs_jax.cli import main
+    out = str(tmp_path / "strip.png")
+    assert main(["replay", str(run_with_repertoire), "--index", "0", "--fps", "1", "-o", out]) == 0
+    im = np.asarray(Image.open(out))
+    assert im.shape[0] == 480 and im.shape[1] == 640 * 8 and im.std() > 5
+    assert main(["replay", str(run_with_repertoire), "--index", "5", "-o", out]) == 2
