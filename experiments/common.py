@@ -30,7 +30,7 @@ def parse(description, generations, seeds):
 def configs(args, cells):
     """RunConfigs for (robot, object, algo) cells with the paper's sizes, or the quick ones."""
     q = args.quick
-    search = dict(mu=QUICK["mu"], lam=QUICK["lam"], k=QUICK["k"], archive_size=200) if q else {}
+    search = dict(mu=QUICK["mu"], lam=QUICK["lam"], k=QUICK["k"], archive_size=200, archive_add=3, me_cells=50) if q else {}
     gens = QUICK["generations"] if q else args.generations
     seeds = QUICK["seeds"] if q else args.seeds
     return [RunConfig(robot=r, object=o, algo=a, seeds=seeds, generations=gens, backend=args.backend, threads=args.threads,

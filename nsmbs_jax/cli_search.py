@@ -29,7 +29,7 @@ def _cmd_evaluate(args):
         print(f"{i:4d} success={int(d['success'][i])} valid={int(d['valid'][i])} style={STYLES[d['style'][i]]:7s} "
               f"eligible={el:11s} t_touch={d['t_touch'][i]} t_grasp={d['t_grasp'][i]} energy={d['energy'][i]:.1f}")
     if args.json:
-        d.update(robot=args.robot, object=args.object, backend=ev.backend, styles=list(STYLES), components=list(COMPONENTS))
+        d.update(robot=args.robot, object=args.object, backend=ev.backend, styles=list(STYLES), component_names=list(COMPONENTS))
         tmp = args.json + ".tmp"
         with open(tmp, "w") as fh:
             json.dump(d, fh)

@@ -1,6 +1,12 @@
 import os
 
 os.environ.setdefault("JAX_PLATFORMS", "cpu")
-# MJX compiles are slow on 2 cores: share them between test processes and runs.
+# MuJoCo picks its GL backend at import: headless tests render through OSMesa
+if not os.environ.get("DISPLAY"):
+    os.environ.setdefault("MUJOCO_GL", "osmesa")
+    os.environ.setdefault("PYOPENGL_PLATFORM", "osmesa")
+# MJX compiles are slow on 2 cores: share them between test processes of one CI run.
 os.environ.setdefault("JAX_COMPILATION_CACHE_DIR", os.path.join(os.path.dirname(__file__), "..", ".jax_cache"))
 os.environ.setdefault("JAX_PERSISTENT_CACHE_MIN_COMPILE_TIME_SECS", "1")
+
+import nsmbs_jax  # noqa: E402,F401  (XLA flags before JAX starts)

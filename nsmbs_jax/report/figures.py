@@ -51,6 +51,13 @@ def report(dirs, out: str) -> list[str]:
     os.makedirs(fig_dir, exist_ok=True)
     written = []
 
+    def save(fig, name):
+        fig.tight_layout()
+        p = os.path.join(fig_dir, name)
+        fig.savefig(p, dpi=120)
+        plt.close(fig)
+        written.append(p)
+
     def per_seed(key, scale=1.0):
         return {g: [s[key] * scale for r in rs for s in r["summary"]["seeds"] if s[key] is not None] for g, rs in groups.items()}
 
@@ -61,11 +68,7 @@ def report(dirs, out: str) -> list[str]:
         ax.set_title(title)
         ax.set_ylabel(ylabel)
         ax.grid(alpha=0.3)
-        fig.tight_layout()
-        p = os.path.join(fig_dir, name)
-        fig.savefig(p, dpi=120)
-        plt.close(fig)
-        written.append(p)
+        save(fig, name)
 
     boxplot(per_seed("coverage", 100), "Diversity coverage of B4", "coverage (% of 1000 cells)", "coverage.png")
     boxplot(per_seed("sample_efficiency", 100), "Sample efficiency", "successful evaluations (%)", "sample_efficiency.png")
@@ -94,11 +97,7 @@ def report(dirs, out: str) -> list[str]:
     ax.set_title("Sample efficiency per generation")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
-    fig.tight_layout()
-    p = os.path.join(fig_dir, "sample_efficiency_per_generation.png")
-    fig.savefig(p, dpi=120)
-    plt.close(fig)
-    written.append(p)
+    save(fig, "sample_efficiency_per_generation.png")
 
     fig, ax = plt.subplots(figsize=(max(4, 1.3 * len(groups)), 3.4))
     rates = {g: 100 * np.mean([s["successes"] > 0 for r in rs for s in r["summary"]["seeds"]]) for g, rs in groups.items()}
@@ -106,11 +105,7 @@ def report(dirs, out: str) -> list[str]:
     ax.set_ylim(0, 105)
     ax.set_ylabel("runs with a grasp (%)")
     ax.set_title("Successful run rate")
-    fig.tight_layout()
-    p = os.path.join(fig_dir, "successful_run_rate.png")
-    fig.savefig(p, dpi=120)
-    plt.close(fig)
-    written.append(p)
+    save(fig, "successful_run_rate.png")
 
     mug = {g: rs for g, rs in groups.items() if rs[0]["summary"]["object"] == "mug"}
     if mug:
@@ -124,11 +119,7 @@ def report(dirs, out: str) -> list[str]:
         ax.set_ylabel("share of successful grasps (%)")
         ax.set_title("Mug grasp styles")
         ax.legend(fontsize=7)
-        fig.tight_layout()
-        p = os.path.join(fig_dir, "mug_styles.png")
-        fig.savefig(p, dpi=120)
-        plt.close(fig)
-        written.append(p)
+        save(fig, "mug_styles.png")
 
     rows = []
     for g, rs in groups.items():
