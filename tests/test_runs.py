@@ -69,7 +69,8 @@ def test_kill_between_checkpoints_then_resume_is_exact(reference, tmp_path):
     d = str(tmp_path / "run")
     run(small(), d, progress=False, stop_after=3)
     shutil.rmtree(os.path.join(d, "checkpoints", "0000003"))  # as kill -9: gen 3 written, never checkpointed
-    run(None, d, resume=True, progress=False)
+    s = run(None, d, resume=True, progress=False)
+    assert s["complete"] and s["generations"] == 4
     same(contents(reference), contents(d))
 
 
@@ -100,7 +101,8 @@ def test_mjx_resume_is_exact(tmp_path):
     cfg = small("mjx", seeds=1, generations=2, checkpoint_every=1, object="cube")
     run(cfg, a, progress=False)
     run(cfg, b, progress=False, stop_after=1)
-    run(None, b, resume=True, progress=False)
+    s = run(None, b, resume=True, progress=False)
+    assert s["complete"] and s["backend"] == "mjx"
     same(contents(a), contents(b))
 
 
