@@ -72,7 +72,6 @@ def _cmd_run(args):
 
 def _cmd_resume(args):
     from .runs import run
-    from .runs.config import RunConfig  # noqa: F401 (validation happens inside run)
 
     s = run(None, args.dir, resume=True, generations=args.generations, progress=not args.quiet)
     _print_summary(s, args.dir)

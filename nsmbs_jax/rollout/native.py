@@ -78,7 +78,6 @@ class NativeEvaluator:
         cols = []
         for k in range(m.nsensor):
             cols.append(sd[..., m.sensor_adr[k]: m.sensor_adr[k] + m.sensor_dim[k]])
-        i = 0
         obj_pos, ee_pos, ee_quat = cols[0], cols[1], cols[2]
         hand = cols[3]
         touch = hand[..., 0] > 0

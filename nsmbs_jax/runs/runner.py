@@ -111,8 +111,6 @@ def run(config: RunConfig, out_dir: str, *, resume: bool = False, overwrite: boo
 
     if not resume and config is None:
         raise InputError("a RunConfig is needed unless resuming")
-    if not resume:  # validate everything before the directory is touched
-        from ..evaluate import BACKENDS  # noqa: F401
     _prepare_dir(out_dir, resume, overwrite)
     cfg_path = os.path.join(out_dir, "config.json")
     if resume:

@@ -213,12 +213,15 @@ def _build_spec(robot: RobotSpec, obj: ObjectSpec, options: SceneOptions) -> muj
 
 
 def _urdf_effort(robot, joint):
+    return _urdf_efforts(robot.urdf_path)[joint]
+
+
+@functools.lru_cache(maxsize=8)
+def _urdf_efforts(path):
+    """Effort limit of every limited joint of a URDF (parsed once per file)."""
     import xml.etree.ElementTree as ET
-    root = ET.parse(robot.urdf_path).getroot()
-    for j in root.findall("joint"):
-        if j.get("name") == joint:
-            return float(j.find("limit").get("effort"))
-    raise KeyError(joint)
+    return {j.get("name"): float(j.find("limit").get("effort"))
+            for j in ET.parse(path).getroot().findall("joint") if j.find("limit") is not None}
 
 
 def _subtree_bodies(body):

@@ -23,10 +23,7 @@ def multi_bc_select_from_draws(nov, elig, mu: int, u_comp, u_fill):
         n_has = has.sum()
         pick = jnp.minimum(jnp.floor(u_comp[i] * n_has).astype(jnp.int32), jnp.maximum(n_has - 1, 0))
         c = jnp.argmax(jnp.cumsum(has) > pick)  # the pick-th component with an eligible member
-        score = jnp.where(ok[:, c], nov[:, c], -jnp.inf)
-        best = jnp.argmax(jnp.where(ok[:, c], score, -jnp.inf) + jnp.where(ok[:, c], 0.0, -jnp.inf))
-        # where every eligible score is -inf/inf argmax still returns the first maximum among eligible
-        best = jnp.where(ok[:, c].any(), _argmax_masked(score, ok[:, c]), 0)
+        best = jnp.where(ok[:, c].any(), _argmax_masked(nov[:, c], ok[:, c]), 0)
         n_av = avail.sum()
         fpick = jnp.minimum(jnp.floor(u_fill[i] * n_av).astype(jnp.int32), jnp.maximum(n_av - 1, 0))
         fill = jnp.argmax(jnp.cumsum(avail) > fpick)
