@@ -70,14 +70,23 @@ def bench_native(scene_key, batch, threads, repeats, steps=None):
             "ratio_to_raw": t_r / t_o, "compile_s": 0.0, "evals_per_s_per_thread": batch / t_o / threads}
 
 
-def bench_mjx(scene_key, batch, repeats, iterations=None, ls_iterations=None):
+def _options(iterations=None, ls_iterations=None, timestep=None):
+    from nsmbs_jax.scenes import SceneOptions
+    kw = {}
+    if iterations:
+        kw.update(iterations=iterations, ls_iterations=ls_iterations)
+    if timestep:
+        kw.update(timestep=timestep)
+    return SceneOptions(**kw)
+
+
+def bench_mjx(scene_key, batch, repeats, iterations=None, ls_iterations=None, timestep=None):
     import jax
     import jax.numpy as jnp
 
     from nsmbs_jax.evaluate import make_evaluator
-    from nsmbs_jax.scenes import SceneOptions
     r, o = scene_key.split("/")
-    opts = SceneOptions(**({"iterations": iterations, "ls_iterations": ls_iterations} if iterations else {}))
+    opts = _options(iterations, ls_iterations, timestep)
     ev = make_evaluator(r, o, "mjx", options=opts, chunk=batch)
     g = jnp.asarray(np.random.default_rng(0).uniform(-1, 1, (batch, ev.genome_size)), jnp.float32)
     f = jax.jit(ev.pure)
@@ -92,24 +101,26 @@ def bench_mjx(scene_key, batch, repeats, iterations=None, ls_iterations=None):
     tm = statistics.median(times)
     N = ev.scene.n_steps + ev.scene.n_hold
     return {"scene": scene_key, "backend": "mjx", "batch": batch, "threads": None, "device": _device(), "steps": N,
-            "solver": f"{opts.iterations}/{opts.ls_iterations}", "evals_per_s": batch / tm, "steps_per_s": batch * N / tm,
+            "solver": f"{opts.iterations}/{opts.ls_iterations}", "timestep": opts.timestep, "evals_per_s": batch / tm, "steps_per_s": batch * N / tm,
             "raw_steps_per_s": None, "ratio_to_raw": None, "compile_s": comp - tm}
 
 
-def bench_search(scene_key, backend, generations, seeds, threads=None):
+def bench_search(scene_key, backend, generations, seeds, threads=None, iterations=None, ls_iterations=None,
+                 timestep=None):
     """Wall time of ``generations`` NSMBS generations at paper sizes and the share outside physics."""
     import jax
 
     from nsmbs_jax.evaluate import make_evaluator
     from nsmbs_jax.search import SearchConfig, make_search
     r, o = scene_key.split("/")
-    ev = make_evaluator(r, o, backend, threads=threads, chunk=50 * seeds if backend == "mjx" else 64)
+    opts = _options(iterations, ls_iterations, timestep)
+    ev = make_evaluator(r, o, backend, threads=threads, options=opts, chunk=50 * seeds if backend == "mjx" else 64)
     s = make_search(SearchConfig(), ev)
     keys = jax.vmap(jax.random.PRNGKey)(jax.numpy.arange(seeds))
     t = time.perf_counter()
     st, _, _ = s.init(keys)
     jax.block_until_ready(st)
-    st, _, _ = s.steps(st, 1)  # compile
+    st, _, _ = s.steps(st, generations)  # compile (the scan length is static) and warm
     jax.block_until_ready(st)
     t_first = time.perf_counter() - t
     t = time.perf_counter()
@@ -130,13 +141,14 @@ def bench_search(scene_key, backend, generations, seeds, threads=None):
     overhead = (time.perf_counter() - t) / reps
     per_gen = wall / generations
     return {"scene": scene_key, "backend": backend, "seeds": seeds, "generations": generations, "device": _device(),
+            "solver": f"{opts.iterations}/{opts.ls_iterations}", "timestep": opts.timestep,
             "wall_s": wall, "per_generation_s": per_gen, "search_overhead_s": overhead,
             "search_overhead_share": overhead / per_gen, "projected_1000_s": per_gen * 1000, "startup_s": t_first,
             "evals_per_s": 50 * seeds / per_gen}
 
 
 def markdown(rows):
-    keys = ["scene", "backend", "batch", "threads", "solver", "evals_per_s", "steps_per_s", "raw_steps_per_s", "ratio_to_raw", "compile_s"]
+    keys = ["scene", "backend", "batch", "threads", "solver", "timestep", "evals_per_s", "steps_per_s", "raw_steps_per_s", "ratio_to_raw", "compile_s"]
     out = ["| " + " | ".join(keys) + " |", "|" + "---|" * len(keys)]
     for r in rows:
         if "batch" not in r:
@@ -144,7 +156,7 @@ def markdown(rows):
         out.append("| " + " | ".join(_f(r.get(k)) for k in keys) + " |")
     srows = [r for r in rows if "wall_s" in r]
     if srows:
-        k2 = ["scene", "backend", "seeds", "generations", "per_generation_s", "search_overhead_share", "projected_1000_s", "evals_per_s"]
+        k2 = ["scene", "backend", "seeds", "generations", "solver", "timestep", "per_generation_s", "search_overhead_share", "projected_1000_s", "evals_per_s"]
         out += ["", "| " + " | ".join(k2) + " |", "|" + "---|" * len(k2)]
         out += ["| " + " | ".join(_f(r.get(k)) for k in k2) + " |" for r in srows]
     return "\n".join(out)
@@ -162,11 +174,12 @@ def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--scenes", nargs="+", default=["kuka_iiwa14/cube"])
     p.add_argument("--backends", nargs="+", default=["native"])
-    p.add_argument("--batches", nargs="+", type=int, default=[64])
+    p.add_argument("--batches", nargs="*", type=int, default=[64], help="batch sizes (none: search timing only)")
     p.add_argument("--threads", nargs="+", type=int, default=[1, 2])
     p.add_argument("--repeats", type=int, default=3)
     p.add_argument("--steps", type=int, default=None, help="cut episodes to this many steps (tiny runs)")
     p.add_argument("--solver", nargs=2, type=int, action="append", help="mjx: solver iterations / line-search pair (repeatable; default: the scene's)")
+    p.add_argument("--timestep", type=float, default=None, help="physics step in seconds (default: the scene's 0.005)")
     p.add_argument("--search", type=int, default=0, help="also time this many NSMBS generations (paper sizes)")
     p.add_argument("--search-seeds", type=int, default=1)
     p.add_argument("--json")
@@ -174,6 +187,7 @@ def main(argv=None):
     a = p.parse_args(argv)
     import nsmbs_jax  # noqa: F401  (XLA flags before jax starts)
     rows = []
+    solvers = [tuple(x) for x in a.solver] if a.solver else [(None, None)]
     for sc in a.scenes:
         for be in a.backends:
             for b in a.batches:
@@ -182,12 +196,14 @@ def main(argv=None):
                         rows.append(bench_native(sc, b, th, a.repeats, a.steps))
                         print(json.dumps(rows[-1]), flush=True)
                 else:
-                    for it in ([tuple(x) for x in a.solver] if a.solver else [None]):
-                        rows.append(bench_mjx(sc, b, a.repeats, *(it or (None, None))))
+                    for it in solvers:
+                        rows.append(bench_mjx(sc, b, a.repeats, *it, timestep=a.timestep))
                         print(json.dumps(rows[-1]), flush=True)
             if a.search:
-                rows.append(bench_search(sc, be, a.search, a.search_seeds, threads=max(a.threads)))
-                print(json.dumps(rows[-1]), flush=True)
+                for it in (solvers if be == "mjx" else [(None, None)]):
+                    rows.append(bench_search(sc, be, a.search, a.search_seeds, threads=max(a.threads), iterations=it[0],
+                                             ls_iterations=it[1], timestep=a.timestep))
+                    print(json.dumps(rows[-1]), flush=True)
     md = markdown(rows)
     print(md)
     if a.json:

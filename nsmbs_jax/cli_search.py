@@ -43,12 +43,27 @@ def _run_config(args):
     over = dict(robot=args.robot, object=args.object, algo=args.algo, seeds=args.seeds, seed=args.seed,
                 generations=args.generations, backend=args.backend, threads=args.threads,
                 checkpoint_every=args.checkpoint_every)
+    if args.vary:
+        over["vary"] = _parse_vary(args.vary)
     if args.config:
         return RunConfig.from_file(args.config, **over)
     over = {k: v for k, v in over.items() if v is not None}
     s = {k: getattr(args, k) for k in ("mu", "lam", "k") if getattr(args, k) is not None}
     algo = over.get("algo", "nsmbs")
     return RunConfig(search=SearchConfig(algo=algo, **s), **over)
+
+
+def _parse_vary(items):
+    """``["sigma=0.01,0.05", "k=5,15"]`` -> ``{"sigma": [0.01, 0.05], "k": [5, 15]}``."""
+    from .errors import InputError
+    out = {}
+    for it in items:
+        name, _, vals = it.partition("=")
+        try:
+            out[name.strip()] = [int(v) if name.strip() == "k" else float(v) for v in vals.split(",") if v.strip()]
+        except ValueError:
+            raise InputError(f"--vary {it}: expected NAME=V1,V2,... with numbers") from None
+    return out
 
 
 def _print_summary(s, out):
@@ -59,6 +74,11 @@ def _print_summary(s, out):
           f"coverage {100 * a['coverage']['mean']:.1f} %, sample efficiency {100 * a['sample_efficiency']['mean']:.2f} %, "
           f"successful runs {100 * a['successful_run_rate']:.0f} %, first success gen {('%.0f' % fs) if fs is not None else '-'}"
           f"  -> {out}")
+    for v in s.get("variants", []):
+        a = v["aggregate"]
+        vals = " ".join(f"{n}={x:g}" for n, x in v["values"].items())
+        print(f"  {vals}: repertoire {a['successes']['mean']:.1f}, coverage {100 * a['coverage']['mean']:.1f} %, "
+              f"successful runs {100 * a['successful_run_rate']:.0f} %")
 
 
 def _cmd_run(args):
@@ -142,6 +162,8 @@ def add_commands(sub):
     s.add_argument("--lam", type=int)
     s.add_argument("--k", type=int)
     s.add_argument("--checkpoint-every", type=int, dest="checkpoint_every")
+    s.add_argument("--vary", action="append", metavar="NAME=V1,V2",
+                   help="sweep a per-run rate (sigma, p_gene, p_crossover, k) in the same program; repeatable (grid)")
     s.add_argument("--config", help="TOML or JSON file with RunConfig fields (command-line values win)")
     s.add_argument("--out", help="run directory (default runs/<robot>-<object>-<algo>)")
     s.add_argument("--overwrite", action="store_true", help="replace an existing run directory")

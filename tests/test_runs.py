@@ -126,3 +126,55 @@ def test_report(reference, tmp_path):
     names = {os.path.basename(p) for p in paths}
     assert {"coverage.png", "sample_efficiency.png", "sample_efficiency_per_generation.png", "table.md", "table.csv"} <= names
     assert all(os.path.getsize(p) > 100 for p in paths)
+
+
+TOML = """
+robot = "kuka_iiwa14"
+object = "gamepad"
+seeds = 5
+generations = 4
+checkpoint_every = 2
+threads = 2
+backend = "native"
+
+[search]
+mu = 12
+lam = 6
+k = 3
+archive_size = 50
+archive_add = 3
+
+[vary]
+sigma = [0.02, 0.2]
+"""
+
+
+def test_config_file_with_vary_runs_variants_in_one_program(reference, tmp_path, capsys):
+    """``nsmbs run --config f.toml`` (command-line values win) with a ``[vary]`` grid: the runs axis is
+    variants x seeds; variant 0 (the default sigma) reproduces the plain run of the same seeds."""
+    from nsmbs_jax.cli import main
+    f = tmp_path / "c.toml"
+    f.write_text(TOML)
+    d = tmp_path / "v"
+    assert main(["run", "--config", str(f), "--seeds", "2", "--out", str(d), "--quiet"]) == 0
+    printed = capsys.readouterr().out
+    assert "sigma=0.02:" in printed and "sigma=0.2:" in printed
+    cfg = json.load(open(d / "config.json"))
+    assert cfg["seeds"] == 2 and cfg["vary"] == {"sigma": [0.02, 0.2]} and cfg["search"]["mu"] == 12
+    lines = [json.loads(x) for x in open(d / "metrics.jsonl")]
+    assert len(lines) == 2 * 2 * 5 and {(x["variant"], x["seed"]) for x in lines} == {(0, 0), (0, 1), (1, 0), (1, 1)}
+    ref = [json.loads(x) for x in open(os.path.join(reference, "metrics.jsonl"))]
+    assert [{k: v for k, v in x.items() if k != "variant"} for x in lines if x["variant"] == 0] == ref
+    s = json.load(open(d / "summary.json"))
+    assert [v["values"] for v in s["variants"]] == [{"sigma": 0.02}, {"sigma": 0.2}]
+    assert len(s["seeds"]) == 4 and s["variants"][0]["aggregate"]["successes"] == \
+        json.load(open(os.path.join(reference, "summary.json")))["aggregate"]["successes"]
+    rep = load_repertoire(str(d / "repertoire.npz"))
+    assert set(np.unique(rep["variant"]).tolist()) <= {0, 1}
+
+
+def test_bad_vary_writes_nothing(tmp_path):
+    for vary, msg in (({"mu": [10]}, "cannot vary 'mu'"), ({"k": [20]}, "k \\(20\\) must be smaller"),
+                      ({"sigma": []}, "no values"), ({"p_gene": [1.5]}, "p_gene must be a probability")):
+        with pytest.raises(InputError, match=msg):
+            small(vary=vary)

@@ -6,7 +6,8 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from nsmbs_jax.outcome import COMPONENT_SLICES, Outcome
-from nsmbs_jax.search import SearchConfig, make_search
+from nsmbs_jax.errors import InputError
+from nsmbs_jax.search import Hyper, SearchConfig, make_search
 from nsmbs_jax.search.archive import Archive, archive_add
 from nsmbs_jax.search.novelty import knn_novelty
 from nsmbs_jax.search.operators import gaussian_mutation, two_point_crossover, vary
@@ -55,9 +56,13 @@ def test_novelty_matches_reference(nq, nr, k, dim, seed, ties):
     rok = rng.random(nr) < rng.uniform(0, 1)
     qok = rng.random(nq) < 0.7
     self_idx = np.arange(nq)
-    got = np.asarray(knn_novelty(jnp.asarray(q), jnp.asarray(qok), jnp.asarray(r), jnp.asarray(rok), jnp.asarray(self_idx), k))
+    args = (jnp.asarray(q), jnp.asarray(qok), jnp.asarray(r), jnp.asarray(rok), jnp.asarray(self_idx))
+    got = np.asarray(knn_novelty(*args, k))
     want = ref_novelty(q, qok, r, rok, self_idx, k)
     np.testing.assert_allclose(got, want, rtol=1e-5, atol=1e-5)
+    # k as a traced per-run value under a wider static bound (the runs axis sweeping k)
+    traced = jax.jit(lambda kk: knn_novelty(*args, kk, k_max=k + 3))(jnp.int32(k))
+    np.testing.assert_allclose(np.asarray(traced), want, rtol=1e-5, atol=1e-5)
 
 
 @settings(max_examples=60, deadline=None)
@@ -158,10 +163,12 @@ class Synthetic:
     __call__ = pure
 
 
-def _run(algo, seeds=20, gens=150, seed0=0):
-    cfg = SearchConfig(algo=algo, mu=30, lam=15, k=5, archive_size=300, archive_add=5, me_cells=100, sigma=0.04)
+def _run(algo, seeds=20, gens=150, seed0=0, hyper_rows=None, **over):
+    cfg = SearchConfig(**{**dict(algo=algo, mu=30, lam=15, k=5, archive_size=300, archive_add=5, me_cells=100, sigma=0.04),
+                          **over})
     s = make_search(cfg, Synthetic())
-    st, _, _ = s.init(jax.vmap(jax.random.PRNGKey)(jnp.arange(seed0, seed0 + seeds)))
+    hyper = Hyper.stack(cfg, hyper_rows) if hyper_rows else None
+    st, _, _ = s.init(jax.vmap(jax.random.PRNGKey)(jnp.arange(seed0, seed0 + seeds)), hyper)
     st, ch, out = s.steps(st, gens)
     succ = np.asarray(out.success)  # [gens, runs, lam]
     first = np.array([np.argmax(succ[:, r].any(1)) if succ[:, r].any() else gens for r in range(seeds)])
@@ -196,3 +203,28 @@ def test_config_errors():
     for bad in (dict(algo="bogus"), dict(mu=0), dict(k=100, mu=100), dict(p_crossover=1.5), dict(sigma=0), dict(archive_add=60)):
         with pytest.raises(InputError):
             SearchConfig(**bad)
+
+
+ROWS = [{"sigma": 0.01, "k": 2}, {"sigma": 0.1, "p_gene": 0.6, "k": 5}, {"p_crossover": 0.9, "k": 4}]
+
+
+@pytest.mark.parametrize("algo", ["nsmbs", "ns", "map-elites"])
+def test_per_run_rates_in_one_program_equal_separate_programs(algo):
+    """sigma, p_gene, p_crossover and k differ between the vmapped runs of one program; each run equals
+    the same seed run alone with those values as its static config."""
+    together = _run(algo, seeds=3, gens=6, hyper_rows=ROWS)[0]
+    for r, row in enumerate(ROWS):
+        alone = _run(algo, seeds=1, gens=6, seed0=r, **row)[0]
+        for x, y in zip(jax.tree.leaves(together), jax.tree.leaves(alone)):
+            np.testing.assert_allclose(np.asarray(x)[r], np.asarray(y)[0], rtol=1e-6, atol=1e-6)
+    assert np.asarray(together.hyper.k).tolist() == [2, 5, 4]
+
+
+def test_per_run_rates_are_validated():
+    cfg = SearchConfig(mu=30, lam=15, k=5)
+    for bad in ({"k": 6}, {"k": 0}, {"sigma": -1.0}, {"p_gene": 2.0}, {"mu": 10}):
+        with pytest.raises(InputError):
+            Hyper.stack(cfg, [bad])
+    s = make_search(cfg, Synthetic())
+    with pytest.raises(InputError, match="runs"):
+        s.init(jax.vmap(jax.random.PRNGKey)(jnp.arange(3)), Hyper.stack(cfg, [{}, {}]))

@@ -28,7 +28,7 @@ def load_run(d: str) -> dict:
                     m = json.loads(line)
                 except json.JSONDecodeError:
                     continue
-                curves[m["seed"]][m["generation"]] = m["generation_sample_efficiency"]
+                curves[(m.get("variant", 0), m["seed"])][m["generation"]] = m["generation_sample_efficiency"]
     return {"dir": d, "summary": summary, "curves": curves}
 
 

@@ -14,6 +14,10 @@ class RunConfig:
     """One run: a robot, an object, an algorithm, ``seeds`` seeds run together, ``generations`` long.
 
     ``seed`` is the first seed; run i uses jax.random.PRNGKey(seed + i).
+
+    ``vary`` sweeps per-run search rates inside the same program: ``{"sigma": [0.01, 0.05],
+    "k": [5, 15]}`` makes the runs axis every combination (grid, in key order) x ``seeds``; each
+    variant uses the same seeds (common random numbers). Names: ``nsmbs_jax.search.hyper.VARIABLE``.
     """
 
     robot: str = "kuka_iiwa14"
@@ -27,6 +31,7 @@ class RunConfig:
     interpolation: str = "cubic"
     checkpoint_every: int = 10
     search: SearchConfig = field(default_factory=SearchConfig)
+    vary: dict = field(default_factory=dict)
 
     def __post_init__(self):
         from ..evaluate import BACKENDS
@@ -48,10 +53,42 @@ class RunConfig:
             raise InputError(f"unknown interpolation '{self.interpolation}' (known: {', '.join(INTERPOLATIONS)})")
         if self.search.algo != self.algo:
             object.__setattr__(self, "search", dataclasses.replace(self.search, algo=self.algo))
+        self._check_vary()
+
+    def _check_vary(self):
+        from ..search.hyper import VARIABLE
+        if not isinstance(self.vary, dict):
+            raise InputError(f"vary must map names to lists of values, got {type(self.vary).__name__}")
+        vary = {}
+        for n, vs in self.vary.items():
+            if n not in VARIABLE:
+                raise InputError(f"cannot vary '{n}' within one run (per-run values: {', '.join(VARIABLE)})")
+            vs = list(vs) if isinstance(vs, (list, tuple)) else [vs]
+            if not vs:
+                raise InputError(f"vary.{n} has no values")
+            for v in vs:
+                dataclasses.replace(self.search, **{n: v})  # SearchConfig validates the value
+            vary[n] = vs
+        object.__setattr__(self, "vary", vary)
+
+    def variants(self) -> list[dict]:
+        """Every combination of the ``vary`` values (``[{}]`` without ``vary``)."""
+        import itertools
+        names = list(self.vary)
+        return [dict(zip(names, vals)) for vals in itertools.product(*(self.vary[n] for n in names))]
+
+    def search_config(self) -> SearchConfig:
+        """The static search configuration: ``k`` widened to the largest per-run ``k``."""
+        return dataclasses.replace(self.search, k=max([self.search.k] + list(self.vary.get("k", []))))
+
+    @property
+    def runs(self) -> int:
+        return self.seeds * len(self.variants())
 
     def to_dict(self) -> dict:
         d = {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.name != "search"}
         d["search"] = self.search.to_dict()
+        d["vary"] = {n: list(v) for n, v in self.vary.items()}
         return d
 
     @classmethod

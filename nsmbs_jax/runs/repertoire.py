@@ -3,7 +3,8 @@
 Entry names are ``<field>.<first generation>-<last generation>``; :func:`load_repertoire` returns
 each field concatenated over chunks in generation order. Schema (one row per success):
 ``genome`` [n, G] float32, ``b3`` [n, 3], ``b4`` [n, 4], ``seed`` [n] int32, ``generation`` [n] int32,
-``energy`` [n] float32, ``style`` [n] int8 (index into ``nsmbs_jax.outcome.STYLES``).
+``energy`` [n] float32, ``style`` [n] int8 (index into ``nsmbs_jax.outcome.STYLES``), ``variant`` [n]
+int16 (index into the run's ``vary`` grid; 0 without one).
 """
 from __future__ import annotations
 
@@ -14,7 +15,7 @@ import zipfile
 
 import numpy as np
 
-FIELDS = ("genome", "b3", "b4", "seed", "generation", "energy", "style")
+FIELDS = ("genome", "b3", "b4", "seed", "generation", "energy", "style", "variant")
 _NAME = re.compile(r"^(\w+)\.(\d+)-(\d+)\.npy$")
 
 

@@ -22,6 +22,7 @@ import numpy as np
 
 from ..errors import InputError
 from . import checkpoint, repertoire
+from ..search.hyper import Hyper
 from .config import RunConfig
 from .metrics import N_CELLS, aggregate, quaternion_cell, summarize_seed
 
@@ -125,10 +126,14 @@ def run(config: RunConfig, out_dir: str, *, resume: bool = False, overwrite: boo
     backend = config.backend or default_backend()
     ev = make_evaluator(config.robot, config.object, backend, threads=config.threads, interpolation=config.interpolation)
     devs = jax.devices() if backend == "mjx" else []
-    search = make_search(config.search, ev, devices=devs if len(devs) > 1 and config.seeds % len(devs) == 0 else None)
-    R = config.seeds
-    seeds = np.arange(config.seed, config.seed + R)
+    R = config.runs
+    scfg = config.search_config()
+    search = make_search(scfg, ev, devices=devs if len(devs) > 1 and R % len(devs) == 0 else None)
+    variants = config.variants()
+    variant = np.arange(R) // config.seeds  # run i: variant i // seeds, seed seed + i % seeds
+    seeds = config.seed + np.arange(R) % config.seeds
     keys = jax.vmap(jax.random.PRNGKey)(jnp.asarray(seeds))
+    hyper = Hyper.stack(scfg, [variants[v] for v in variant])
     host = _Host(R)
     ck_dir = os.path.join(out_dir, "checkpoints")
     met_path, rep_path = os.path.join(out_dir, "metrics.jsonl"), os.path.join(out_dir, "repertoire.npz")
@@ -159,11 +164,12 @@ def run(config: RunConfig, out_dir: str, *, resume: bool = False, overwrite: boo
                 rows["b3"].append(comps[i, s, 7:10].astype(np.float32))
                 rows["b4"].append(b4.astype(np.float32))
                 rows["seed"].append(np.full(len(s), seeds[i], np.int32))
+                rows["variant"].append(np.full(len(s), variant[i], np.int16))
                 rows["generation"].append(np.full(len(s), gen, np.int32))
                 rows["energy"].append(np.asarray(out.energy)[i, s].astype(np.float32))
                 rows["style"].append(st.astype(np.int8))
             den = host.evaluations[i] - host.init_evaluations[i]
-            lines.append({"seed": int(seeds[i]), "generation": int(gen), "evaluations": int(host.evaluations[i]),
+            lines.append({"seed": int(seeds[i]), **({"variant": int(variant[i])} if config.vary else {}), "generation": int(gen), "evaluations": int(host.evaluations[i]),
                           "successes": int(host.successes[i]), "coverage": float(host.cells[i].sum()) / N_CELLS,
                           "sample_efficiency": float(host.successes[i] - host.init_successes[i]) / den if den else 0.0,
                           "generation_successes": int(len(s)), "generation_sample_efficiency": float(len(s)) / n})
@@ -183,7 +189,7 @@ def run(config: RunConfig, out_dir: str, *, resume: bool = False, overwrite: boo
 
     start_gen = 0
     if resume:
-        template_states = _state_template(search, keys)
+        template_states = _state_template(search, keys, hyper)
         g, tree = checkpoint.restore_latest(ck_dir, {"state": template_states, "host": host.tree()})
         if g is None:
             raise InputError(f"no usable checkpoint in {ck_dir}")
@@ -197,7 +203,7 @@ def run(config: RunConfig, out_dir: str, *, resume: bool = False, overwrite: boo
         meta["backend"] = backend
         meta["versions"] = _versions()
         _atomic_json(cfg_path, meta)
-        states, genomes0, out0 = search.init(keys)
+        states, genomes0, out0 = search.init(keys, hyper)
         rows, lines = record(0, genomes0, out0)
         flush(0, 0, [rows], [lines])
         save_ckpt(0, states)
@@ -236,23 +242,35 @@ def run(config: RunConfig, out_dir: str, *, resume: bool = False, overwrite: boo
             save_ckpt(gen, states)  # interrupted: keep what was done
     if bar is not None:
         bar.close()
-    summary = _summary(config, backend, seeds, host, is_mug, gen)
+    summary = _summary(config, backend, seeds, variant, host, is_mug, gen)
     _atomic_json(os.path.join(out_dir, "summary.json"), summary)
     return summary
 
 
-def _summary(config, backend, seeds, host, is_mug, gen):
+def _summary(config, backend, seeds, variant, host, is_mug, gen):
     per = []
+    variants = config.variants()
     for i, s in enumerate(seeds):
         d = summarize_seed(host.successes[i], host.init_successes[i], host.evaluations[i], host.init_evaluations[i],
                            host.cells[i].sum(), int(host.first[i]) if host.first[i] >= 0 else None)
         d["seed"] = int(s)
+        if config.vary:
+            d["variant"] = int(variant[i])
+            d["values"] = variants[variant[i]]
         d["evaluations"] = int(host.evaluations[i])
         per.append(d)
-    styles = {k: int(host.styles[:, k].sum()) for k in range(1, 5)} if is_mug else None
-    return {"robot": config.robot, "object": config.object, "algo": config.algo, "backend": backend,
-            "generations": int(gen), "target_generations": config.generations, "complete": gen >= config.generations,
-            "seeds": per, "aggregate": aggregate(per, styles)}
+
+    def styles(rows):
+        return {k: int(host.styles[rows, k].sum()) for k in range(1, 5)} if is_mug else None
+
+    out = {"robot": config.robot, "object": config.object, "algo": config.algo, "backend": backend,
+           "generations": int(gen), "target_generations": config.generations, "complete": gen >= config.generations,
+           "seeds": per, "aggregate": aggregate(per, styles(slice(None)))}
+    if config.vary:
+        out["variants"] = [{"variant": v, "values": vals,
+                            "aggregate": aggregate([p for p in per if p["variant"] == v], styles(variant == v))}
+                           for v, vals in enumerate(variants)]
+    return out
 
 
 def _truncate_metrics(path, last_gen):
@@ -273,7 +291,7 @@ def _truncate_metrics(path, last_gen):
     os.replace(tmp, path)
 
 
-def _state_template(search, keys):
+def _state_template(search, keys, hyper):
     """Shapes/dtypes of the vmapped search state, without evaluating anything."""
     from ..outcome import DESCRIPTOR_SIZE, Outcome
     R, mu, G = keys.shape[0], search.cfg.mu, search.genome_size
@@ -282,7 +300,7 @@ def _state_template(search, keys):
     out = Outcome(components=S((R, mu, DESCRIPTOR_SIZE), f), masks=S((R, mu, 4), b), success=S((R, mu), b),
                   valid=S((R, mu), b), energy=S((R, mu), f), t_touch=S((R, mu), i), t_grasp=S((R, mu), i),
                   style=S((R, mu), i), touched=S((R, mu), b))
-    return jax.eval_shape(jax.vmap(search.algo.init), keys, S((R, mu, G), f), out)
+    return jax.eval_shape(jax.vmap(search.algo.init), keys, S((R, mu, G), f), out, hyper)
 
 
 def sweep(configs, out_dir: str, *, overwrite: bool = False, progress: bool = True) -> list[dict]:

@@ -11,9 +11,12 @@ from dataclasses import dataclass
 
 import jax
 import jax.numpy as jnp
+import numpy as np
 
 from .algorithms import ALGORITHMS
+from ..errors import InputError
 from .config import SearchConfig
+from .hyper import Hyper
 
 
 def _flat(x):
@@ -65,7 +68,7 @@ class Search:
                 self.mesh = Mesh(np.array(devs), ("runs",))
                 sm = _shard_map()
                 step = sm(step, mesh=self.mesh, in_specs=P("runs"), out_specs=P("runs"))
-                init = sm(init, mesh=self.mesh, in_specs=P("runs"), out_specs=P("runs"))
+                init = sm(init, mesh=self.mesh, in_specs=(P("runs"), P("runs")), out_specs=P("runs"))
                 inner = self._pure_scan
                 scan = lambda s, n: sm(lambda x: _swap(inner(x, n)), mesh=self.mesh, in_specs=P("runs"),
                                        out_specs=P("runs"))(s)
@@ -82,22 +85,31 @@ class Search:
 
     def _check_runs(self, n):
         if self.mesh is not None and n % self.mesh.size:
-            from ..errors import InputError
             raise InputError(f"{n} runs do not split evenly over {self.mesh.size} devices")
 
-    def _pure_init(self, keys):
+    def _pure_init(self, keys, hyper):
         skeys, genomes = jax.vmap(self.algo.init_genomes)(keys)
         out = self._eval(genomes)
-        return jax.vmap(self.algo.init)(skeys, genomes, out), genomes, out
+        return jax.vmap(self.algo.init)(skeys, genomes, out, hyper), genomes, out
 
-    def init(self, keys):
-        """States [runs] after evaluating the initial populations, and that outcome [runs, mu]."""
-        self._check_runs(keys.shape[0])
+    def init(self, keys, hyper: Hyper | None = None):
+        """States [runs] after evaluating the initial populations, and that outcome [runs, mu].
+
+        ``hyper``: per-run rates (:class:`~nsmbs_jax.search.hyper.Hyper` with a leading runs axis, e.g.
+        ``Hyper.stack(cfg, [{"sigma": 0.01}, {"sigma": 0.05}])``); default: the config's, for every run."""
+        R = keys.shape[0]
+        self._check_runs(R)
+        if hyper is None:
+            hyper = Hyper.of(self.cfg, R)
+        elif np.shape(hyper.sigma) != (R,):
+            raise InputError(f"hyper has {np.shape(hyper.sigma)[:1]} runs, keys have {R}")
+        elif int(np.max(np.asarray(hyper.k))) > self.cfg.k or int(np.min(np.asarray(hyper.k))) < 1:
+            raise InputError(f"per-run k must be in [1, {self.cfg.k}] (the search's k)")
         if self.pure:
-            return self._init_pure(keys)
+            return self._init_pure(keys, hyper)
         skeys, genomes = self._init_genomes(keys)
         out = self._eval(genomes)
-        return self._init(skeys, genomes, out), genomes, out
+        return self._init(skeys, genomes, out, hyper), genomes, out
 
     def _pure_step(self, states):
         states, children = jax.vmap(self.algo.ask)(states)

@@ -7,14 +7,16 @@ import jax.numpy as jnp
 from ..outcome import COMPONENT_SLICES
 
 
-def knn_novelty(query, query_ok, ref, ref_ok, self_index, k: int):
+def knn_novelty(query, query_ok, ref, ref_ok, self_index, k, k_max: int | None = None):
     """Mean Euclidean distance of each query to its ``k`` nearest eligible references.
 
     Args:
       query [Q, D], query_ok [Q]: descriptors and eligibility of the members to score.
       ref [R, D], ref_ok [R]: the reference set (entries with ``ref_ok`` False are ignored).
       self_index [Q]: index of each query inside ``ref`` (excluded from its own neighbours), or -1.
-      k: neighbours; fewer are used when fewer eligible references exist.
+      k: neighbours (an int, or a traced integer when it varies between vmapped runs); fewer are
+        used when fewer eligible references exist.
+      k_max: static upper bound on ``k`` (the width of the top-k); defaults to ``k`` (then an int).
     Returns:
       [Q] novelty; ``inf`` for an eligible query with no eligible neighbour, ``-inf`` when ineligible.
     """
@@ -22,20 +24,20 @@ def knn_novelty(query, query_ok, ref, ref_ok, self_index, k: int):
     dist = jnp.sqrt(jnp.maximum(d2, 0.0))
     bad = ~ref_ok[None, :] | (jnp.arange(ref.shape[0])[None, :] == self_index[:, None])
     dist = jnp.where(bad, jnp.inf, dist)
-    kk = min(k, ref.shape[0])
+    kk = min(k if k_max is None else k_max, ref.shape[0])
     nearest = -jax.lax.top_k(-dist, kk)[0]  # [Q, kk] ascending
-    finite = jnp.isfinite(nearest)
+    finite = jnp.isfinite(nearest) & (jnp.arange(kk)[None, :] < k)
     n = finite.sum(axis=1)
     mean = jnp.where(n > 0, jnp.where(finite, nearest, 0.0).sum(axis=1) / jnp.maximum(n, 1), jnp.inf)
     return jnp.where(query_ok, mean, -jnp.inf)
 
 
-def component_novelty(desc, masks, ref_desc, ref_masks, self_index, k: int, components=(0, 1, 2, 3)):
+def component_novelty(desc, masks, ref_desc, ref_masks, self_index, k, components=(0, 1, 2, 3), k_max=None):
     """Novelty [Q, 4] of every component (columns of inactive components are ``-inf``)."""
     out = []
     for c, (a, b) in enumerate(COMPONENT_SLICES):
         if c in components:
-            out.append(knn_novelty(desc[:, a:b], masks[:, c], ref_desc[:, a:b], ref_masks[:, c], self_index, k))
+            out.append(knn_novelty(desc[:, a:b], masks[:, c], ref_desc[:, a:b], ref_masks[:, c], self_index, k, k_max))
         else:
             out.append(jnp.full(desc.shape[0], -jnp.inf))
     return jnp.stack(out, axis=1)

@@ -5,6 +5,7 @@ import flax.struct
 import jax.numpy as jnp
 
 from .archive import Archive
+from .hyper import Hyper
 
 
 @flax.struct.dataclass
@@ -17,7 +18,8 @@ class Population:
 
 @flax.struct.dataclass
 class SearchState:
-    """One run's state. ``extra`` holds what an algorithm needs beyond population and archive
+    """One run's state. ``hyper`` holds the run's own rates (they may differ between runs of one
+    vmapped program). ``extra`` holds what an algorithm needs beyond population and archive
     (MAP-Elites' grid); it is an empty dict for the novelty searches."""
 
     key: jnp.ndarray
@@ -26,4 +28,5 @@ class SearchState:
     archive: Archive
     evaluations: jnp.ndarray  # [] cumulative evaluations
     successes: jnp.ndarray  # [] cumulative successful evaluations
+    hyper: Hyper  # this run's rates (sigma, p_gene, p_crossover, k)
     extra: dict = flax.struct.field(default_factory=dict)

@@ -7,6 +7,7 @@ import jax.numpy as jnp
 from ...outcome import DESCRIPTOR_SIZE
 from ..archive import Archive
 from ..config import SearchConfig
+from ..hyper import Hyper
 from ..operators import pick_parents, uniform_genomes, vary
 from ..state import Population, SearchState
 
@@ -30,13 +31,15 @@ class Algorithm:
         k1, k2 = jax.random.split(key)
         return k1, uniform_genomes(k2, self.cfg.mu, self.genome_size)
 
-    def init(self, key, genomes, outcome) -> SearchState:
-        """State after evaluating the initial population (novelty against the population only)."""
+    def init(self, key, genomes, outcome, hyper: Hyper | None = None) -> SearchState:
+        """State after evaluating the initial population; ``hyper`` defaults to the config's rates."""
+        hyper = Hyper.of(self.cfg) if hyper is None else hyper
         pop = Population(genomes=genomes, desc=outcome.components, masks=outcome.masks, energy=outcome.energy)
         arch = Archive.empty(self.cfg.archive_size, DESCRIPTOR_SIZE, 4)
         return SearchState(key=key, generation=jnp.zeros((), jnp.int32), pop=pop, archive=arch,
                            evaluations=jnp.asarray(genomes.shape[0], jnp.int32),
-                           successes=jnp.sum(outcome.success).astype(jnp.int32), extra=self.init_extra(key, pop))
+                           successes=jnp.sum(outcome.success).astype(jnp.int32), hyper=hyper,
+                           extra=self.init_extra(key, pop))
 
     def init_extra(self, key, pop) -> dict:
         return {}
@@ -46,7 +49,8 @@ class Algorithm:
         """(state, children [lam, G]): lam parents drawn without replacement, varied."""
         key, kp, kv = jax.random.split(state.key, 3)
         parents = pick_parents(kp, state.pop.genomes, self.cfg.lam)
-        children = vary(kv, parents, self.cfg.p_crossover, self.cfg.sigma, self.cfg.p_gene)
+        h = state.hyper
+        children = vary(kv, parents, h.p_crossover, h.sigma, h.p_gene)
         return state.replace(key=key), children
 
     def tell(self, state: SearchState, children, outcome) -> SearchState:

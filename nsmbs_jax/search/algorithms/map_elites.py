@@ -66,7 +66,7 @@ class MapElites(Algorithm):
         p = jnp.where(g["filled"].any(), p, jnp.full_like(p, 1.0 / p.shape[0]))
         idx = jax.random.choice(kp, p.shape[0], (self.cfg.lam,), p=p)
         parents = jnp.where(g["filled"].any(), g["genomes"][idx], jax.random.uniform(kp, (self.cfg.lam, self.genome_size), minval=-1, maxval=1))
-        return state.replace(key=key), gaussian_mutation(km, parents, self.cfg.sigma, self.cfg.p_gene)
+        return state.replace(key=key), gaussian_mutation(km, parents, state.hyper.sigma, state.hyper.p_gene)
 
     def tell(self, state, children, outcome):
         grid = self.insert(state.extra, children, outcome.components, outcome.masks, outcome.energy)

@@ -27,7 +27,8 @@ class NS(Algorithm):
         a = state.archive
         ad, aok = concatenated(a.desc, a.masks)
         aok = aok & a.filled()
-        nov = knn_novelty(d, ok, jnp.concatenate([d, ad]), jnp.concatenate([ok, aok]), jnp.arange(d.shape[0]), self.cfg.k)
+        nov = knn_novelty(d, ok, jnp.concatenate([d, ad]), jnp.concatenate([ok, aok]), jnp.arange(d.shape[0]),
+                          state.hyper.k, k_max=self.cfg.k)
         lam, mu = children.shape[0], self.cfg.mu
         child_nov = nov[mu:]
         best = jnp.argsort(-jnp.where(ok[mu:], child_nov, -jnp.inf), stable=True)[: self.cfg.archive_add]

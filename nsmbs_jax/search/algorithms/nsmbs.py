@@ -22,7 +22,8 @@ class NSMBS(Algorithm):
         ref_desc = jnp.concatenate([group.desc, a.desc])
         ref_masks = jnp.concatenate([group.masks, a.masks & a.filled()[:, None]])
         idx = jnp.arange(group.desc.shape[0])
-        return component_novelty(group.desc, group.masks, ref_desc, ref_masks, idx, self.cfg.k, self.components)
+        return component_novelty(group.desc, group.masks, ref_desc, ref_masks, idx, state.hyper.k, self.components,
+                                 k_max=self.cfg.k)
 
     def active_masks(self, masks):
         keep = jnp.array([c in self.components for c in range(4)])
