@@ -9,12 +9,31 @@ export PYTHONPATH=/tmp/site:$PWD
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee "$OUT/gpu.txt"
 python3 -c "import jax, mujoco; print('jax', jax.__version__, 'mujoco', mujoco.__version__, jax.devices())" | tee -a "$OUT/gpu.txt"
 B="python3 benchmarks/throughput.py --scenes kuka_iiwa14/cube --backends mjx --repeats 2"
+experiments() {
+  # the device host's CPUs run the native backend (MJX at 500 episodes a generation is latency-bound)
+  G=${G:-60}; S=${S:-10}; T=${T:-$(( $(nproc) - 2 ))}
+  timeout ${EXP_TIMEOUT:-470} python3 experiments/multi_robot.py --backend native --threads $T --generations $G --seeds $S \
+    --out /tmp/runs/multi > /tmp/multi.log 2>&1
+  tail -c 3000 /tmp/multi.log | tr '\r' '\n' | grep -v -i "warn" | tail -14
+  cp /tmp/runs/multi/report/table.md "$OUT/multi_table.md"; cp /tmp/runs/multi/summaries.json "$OUT/multi_summaries.json"
+  cp /tmp/runs/multi/report/figures/sample_efficiency_per_generation.png /tmp/runs/multi/report/figures/mug_styles.png "$OUT/"
+}
 case "${1:-all}" in
-  all|physics)
-    timeout 200 $B --batches 512 4096 16384 --json "$OUT/mjx_default.json" 2>&1 | grep -v Warning | tail -4
-    timeout 150 $B --batches 512 4096 --solver 2 4 --json "$OUT/mjx_s24.json" 2>&1 | grep -v Warning | tail -3
+  both)
+    experiments > /tmp/exp.out 2>&1 &
+    EXP=$!
     ;;&
-  all|search)
-    timeout 200 $B --batches --search 10 --search-seeds 10 --solver 20 10 --solver 2 4 --json "$OUT/search.json" 2>&1 | grep -v Warning | tail -4
+  all|both|physics)
+    timeout ${PHYS_TIMEOUT:-180} $B --batches 512 4096 16384 --json "$OUT/mjx_default.json" 2>&1 | grep -v Warning | tail -4
+    [ -n "${SOLVER_VARIANTS:-}" ] && timeout 120 $B --batches 512 4096 --solver 2 4 --json "$OUT/mjx_s24.json" 2>&1 | grep -v Warning | tail -3
+    ;;&
+  all|both|search)
+    timeout ${SEARCH_TIMEOUT:-190} $B --batches --search 10 --search-seeds 10 --solver 20 10 ${SOLVER_VARIANTS:+--solver 2 4} --json "$OUT/search.json" 2>&1 | grep -v Warning | tail -4
+    ;;&
+  experiments)
+    experiments
+    ;;
+  both)
+    wait $EXP; cat /tmp/exp.out
     ;;
 esac
