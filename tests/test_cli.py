@@ -113,6 +113,22 @@ def test_run_bad_config_exit_2(tmp_path, capsys):
     assert "unknown algorithm" in err_line(capsys)
     assert main(["resume", str(tmp_path / "nothing")]) == 2
     assert "nothing to resume" in err_line(capsys)
+    assert main(["run", "--vary", "mu=10,20", "--out", str(d)]) == 2
+    assert "cannot vary 'mu'" in err_line(capsys)
+    assert main(["run", "--vary", "sigma=0.1,x", "--out", str(d)]) == 2
+    assert "NAME=V1,V2" in err_line(capsys)
+    assert not d.exists()
+
+
+def test_vary_flag_builds_the_grid():
+    from nsmbs_jax.cli_search import _parse_vary
+    from nsmbs_jax.runs import RunConfig
+    v = _parse_vary(["sigma=0.01,0.05", "k=5,15"])
+    assert v == {"sigma": [0.01, 0.05], "k": [5, 15]}
+    cfg = RunConfig(seeds=3, vary=v)
+    assert cfg.runs == 12 and cfg.search_config().k == 15
+    assert cfg.variants()[1] == {"sigma": 0.01, "k": 15}
+    assert RunConfig.from_dict(cfg.to_dict()) == cfg
 
 
 def test_readme_commands_match_ci():
