@@ -42,7 +42,8 @@ def run_with_repertoire(tmp_path_factory):
     g = np.array([FIXTURES["kuka_iiwa14/cube"]["good"]], np.float32)
     json.dump({"robot": "kuka_iiwa14", "object": "cube", "interpolation": "cubic", "threads": 2}, open(d / "config.json", "w"))
     repertoire.append_chunk(str(d / "repertoire.npz"), 0, 0, dict(genome=g, b3=np.zeros((1, 3)), b4=np.zeros((1, 4)),
-                            seed=np.zeros(1, np.int32), generation=np.zeros(1, np.int32), energy=np.zeros(1), style=np.zeros(1, np.int8)))
+                            seed=np.zeros(1, np.int32), generation=np.zeros(1, np.int32), energy=np.zeros(1), style=np.zeros(1, np.int8),
+                            variant=np.zeros(1, np.int16)))
     return d
 
 

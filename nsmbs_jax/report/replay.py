@@ -98,7 +98,7 @@ def export(run_dir, output, stride=10, chunk=64):
     data = dict(genome=G.astype(np.float32), joint_targets=np.concatenate(tq), ee_pos=np.concatenate(pos),
                 ee_quat=np.concatenate(quat), object_pos=np.concatenate(obj),
                 t=(np.arange(0, n_steps, stride) * s.options.timestep).astype(np.float32),
-                seed=rep["seed"], generation=rep["generation"], style=rep["style"], energy=rep["energy"],
+                seed=rep["seed"], generation=rep["generation"], style=rep["style"], energy=rep["energy"], variant=rep["variant"],
                 joint_names=np.array(s.robot.arm_joints), robot=np.array(cfg["robot"]), object=np.array(cfg["object"]))
     tmp = output + ".tmp.npz"
     np.savez_compressed(tmp, **data)

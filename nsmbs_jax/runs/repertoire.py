@@ -21,6 +21,9 @@ _NAME = re.compile(r"^(\w+)\.(\d+)-(\d+)\.npy$")
 
 def append_chunk(path: str, g0: int, g1: int, rows: dict) -> None:
     """Appends one chunk (generations g0..g1) to the repertoire at ``path`` (created if missing)."""
+    missing = [f for f in FIELDS if f not in rows]
+    if missing:
+        raise ValueError(f"repertoire chunk lacks fields: {', '.join(missing)} (schema: {', '.join(FIELDS)})")
     with zipfile.ZipFile(path, "a", compression=zipfile.ZIP_STORED) as z:
         for f in FIELDS:
             buf = io.BytesIO()
