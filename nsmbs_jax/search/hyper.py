@@ -11,7 +11,6 @@ from dataclasses import replace
 
 import flax.struct
 import jax.numpy as jnp
-import numpy as np
 
 from ..errors import InputError
 
@@ -31,7 +30,7 @@ class Hyper:
         bad = set(values) - set(VARIABLE)
         if bad:
             raise InputError(f"not a per-run search value: {', '.join(sorted(bad))} (per-run: {', '.join(VARIABLE)})")
-        c = replace(cfg, **{n: v for n, v in values.items()}) if values else cfg  # SearchConfig validates
+        c = replace(cfg, **values) if values else cfg  # SearchConfig validates
         if c.k > cfg.k:
             raise InputError(f"per-run k ({c.k}) exceeds the search's k ({cfg.k}), the width it was built for")
         shape = () if runs is None else (runs,)
@@ -44,6 +43,3 @@ class Hyper:
         """One run per dict of overrides (``[{"sigma": 0.01}, {"sigma": 0.05, "k": 5}]``)."""
         hs = [cls.of(cfg, **r) for r in rows]
         return cls(**{n: jnp.stack([getattr(h, n) for h in hs]) for n in VARIABLE})
-
-    def row(self, i: int) -> dict:
-        return {n: (int if n == "k" else float)(np.asarray(getattr(self, n))[i]) for n in VARIABLE}

@@ -63,7 +63,6 @@ class Search:
             step, scan, init = self._pure_step, self._pure_scan, self._pure_init
             devs = list(self.devices) if self.devices else []
             if len(devs) > 1:
-                import numpy as np
                 from jax.sharding import Mesh, PartitionSpec as P
                 self.mesh = Mesh(np.array(devs), ("runs",))
                 sm = _shard_map()
