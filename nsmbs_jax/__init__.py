@@ -29,3 +29,15 @@ def _xla_cpu_workaround():
 _xla_cpu_workaround()
 
 __version__ = "0.1.0"
+
+__all__ = ["RunConfig", "run", "sweep", "SearchConfig", "make_evaluator"]
+_LAZY = {"RunConfig": "runs", "run": "runs", "sweep": "runs", "SearchConfig": "search", "make_evaluator": "evaluate"}
+
+
+def __getattr__(name):
+    """The public API (``nsmbs_jax.run``, ``nsmbs_jax.RunConfig`` ...), imported on first use so that
+    ``import nsmbs_jax`` stays cheap and the settings above come before MuJoCo and JAX load."""
+    if name in _LAZY:
+        import importlib
+        return getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+    raise AttributeError(f"module 'nsmbs_jax' has no attribute {name!r}")

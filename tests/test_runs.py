@@ -74,6 +74,30 @@ def test_kill_between_checkpoints_then_resume_is_exact(reference, tmp_path):
     same(contents(reference), contents(d))
 
 
+def test_killed_before_first_checkpoint_starts_over(reference, tmp_path, capsys):
+    """kill -9 during the initial evaluation: config.json and some records exist, no checkpoint."""
+    d = str(tmp_path / "run")
+    run(small(), d, progress=False, stop_after=2)
+    shutil.rmtree(os.path.join(d, "checkpoints"))
+    with open(os.path.join(d, "metrics.jsonl"), "a") as fh:
+        fh.write('{"seed": 0, "genera')  # a torn line as well
+    s = run(None, d, resume=True, progress=False)
+    assert "starting the run over from generation 0" in capsys.readouterr().err
+    assert s["complete"] and s["generations"] == 4
+    same(contents(reference), contents(d))
+
+
+def test_sweep_continues_a_directory_left_with_only_its_config(reference, tmp_path):
+    """What experiments/ scripts meet after a kill during a run's first evaluation."""
+    from nsmbs_jax import sweep
+    d = tmp_path / "sweep" / "kuka_iiwa14-gamepad-nsmbs"
+    d.mkdir(parents=True)
+    shutil.copy(os.path.join(reference, "config.json"), d / "config.json")
+    (s,) = sweep([small()], str(tmp_path / "sweep"), progress=False)
+    assert s["complete"]
+    same(contents(reference), contents(str(d)))
+
+
 def test_corrupt_checkpoint_falls_back(reference, tmp_path, capsys):
     d = str(tmp_path / "run")
     run(small(), d, progress=False, stop_after=3)

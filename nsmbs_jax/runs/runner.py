@@ -187,26 +187,37 @@ def run(config: RunConfig, out_dir: str, *, resume: bool = False, overwrite: boo
     def save_ckpt(gen, states):
         checkpoint.save(ck_dir, gen, {"state": states, "host": host.tree()})
 
+    def initial_generation():
+        """Generation 0 (its evaluations, records and checkpoint), from the seeds alone."""
+        states, genomes0, out0 = search.init(keys, hyper)
+        rows, lines = record(0, genomes0, out0)
+        flush(0, 0, [rows], [lines])
+        save_ckpt(0, states)
+        return states
+
     start_gen = 0
     if resume:
         template_states = _state_template(search, keys, hyper)
         g, tree = checkpoint.restore_latest(ck_dir, {"state": template_states, "host": host.tree()})
         if g is None:
-            raise InputError(f"no usable checkpoint in {ck_dir}")
-        states = jax.tree.map(jnp.asarray, tree["state"])
-        host.load(tree["host"])
-        start_gen = g
-        _truncate_metrics(met_path, g)
-        repertoire.truncate(rep_path, g)
+            # Stopped before its first checkpoint (or every one is unreadable): nothing of it can be
+            # continued, and a run is a function of its config, so it starts over from generation 0.
+            print(f"nsmbs: no usable checkpoint in {ck_dir}; starting the run over from generation 0", file=sys.stderr)
+            _truncate_metrics(met_path, -1)
+            repertoire.truncate(rep_path, -1)
+            states = initial_generation()
+        else:
+            states = jax.tree.map(jnp.asarray, tree["state"])
+            host.load(tree["host"])
+            start_gen = g
+            _truncate_metrics(met_path, g)
+            repertoire.truncate(rep_path, g)
     else:
         meta = config.to_dict()
         meta["backend"] = backend
         meta["versions"] = _versions()
         _atomic_json(cfg_path, meta)
-        states, genomes0, out0 = search.init(keys, hyper)
-        rows, lines = record(0, genomes0, out0)
-        flush(0, 0, [rows], [lines])
-        save_ckpt(0, states)
+        states = initial_generation()
 
     target = config.generations
     bar = None
