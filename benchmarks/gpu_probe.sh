@@ -24,11 +24,11 @@ case "${1:-all}" in
     EXP=$!
     ;;&
   all|both|physics)
-    timeout ${PHYS_TIMEOUT:-180} $B --batches 512 4096 16384 --json "$OUT/mjx_default.json" 2>&1 | grep -v Warning | tail -4
-    [ -n "${SOLVER_VARIANTS:-}" ] && timeout 120 $B --batches 512 4096 --solver 2 4 --json "$OUT/mjx_s24.json" 2>&1 | grep -v Warning | tail -3
+    timeout ${PHYS_TIMEOUT:-180} $B --batches 512 4096 16384 --json "$OUT/mjx_default.json" 2>&1 | grep -v Warning | tee -a "$OUT/bench.log" | tail -4
+    [ -n "${SOLVER_VARIANTS:-}" ] && timeout 120 $B --batches 512 4096 --solver 2 4 --json "$OUT/mjx_s24.json" 2>&1 | grep -v Warning | tee -a "$OUT/bench.log" | tail -3
     ;;&
   all|both|search)
-    timeout ${SEARCH_TIMEOUT:-190} $B --batches --search 10 --search-seeds 10 --solver 20 10 ${SOLVER_VARIANTS:+--solver 2 4} --json "$OUT/search.json" 2>&1 | grep -v Warning | tail -4
+    timeout ${SEARCH_TIMEOUT:-190} $B --batches --search 10 --search-seeds 10 --solver 20 10 ${SOLVER_VARIANTS:+--solver 2 4} --json "$OUT/search.json" 2>&1 | grep -v Warning | tee -a "$OUT/bench.log" | tail -4
     ;;&
   experiments)
     experiments

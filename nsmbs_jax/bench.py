@@ -7,7 +7,8 @@ For each scene x backend x batch: evaluations/s and physics steps/s at the refer
 (compile time apart), and - native - the same controls through raw ``mujoco.rollout`` on the plain
 scene model (no sensors, nothing of ours) in the same process: ``ratio_to_raw``. Then the search
 overhead of one paper-size generation (mu 100, lambda 50) and an end-to-end NSMBS run.
-Medians of ``--repeats`` timings; ours and raw are interleaved so the ratio survives a noisy machine.
+Medians of ``--repeats`` timings; ours and raw are interleaved in pairs of alternating order, and the
+ratio is the median of the per-pair ratios, so it survives a noisy machine.
 """
 from __future__ import annotations
 
@@ -53,21 +54,29 @@ def bench_native(scene_key, batch, threads, repeats, steps=None):
     mujoco.mj_getState(raw_model, d, st, spec)
     init = np.repeat(st[None], batch, 0)
     ev(g[:2])  # warm the jitted control/outcome functions
-    ours, raw = [], []
-    for _ in range(repeats):
+    def time_raw():
         t = time.perf_counter()
         mj_rollout.rollout(raw_model, raw_datas, init, ctrl, initial_warmstart=np.zeros((batch, raw_model.nv)))
-        raw.append(time.perf_counter() - t)
+        return time.perf_counter() - t
+
+    def time_ours():
         t = time.perf_counter()
-        if steps:
-            rec = ev._native.run(ctrl)
+        ev._native.run(ctrl) if steps else ev(g)
+        return time.perf_counter() - t
+
+    ours, raw = [], []
+    for i in range(repeats):  # pairs in alternating order (raw-ours, ours-raw): drift of the host's speed cancels
+        if i % 2:
+            ours.append(time_ours())
+            raw.append(time_raw())
         else:
-            ev(g)
-        ours.append(time.perf_counter() - t)
+            raw.append(time_raw())
+            ours.append(time_ours())
     t_o, t_r = statistics.median(ours), statistics.median(raw)
+    ratio = statistics.median(r / o for r, o in zip(raw, ours))  # per pair, then the median
     return {"scene": scene_key, "backend": "native", "batch": batch, "threads": threads, "device": _device(),
             "steps": N, "evals_per_s": batch / t_o, "steps_per_s": batch * N / t_o, "raw_steps_per_s": batch * N / t_r,
-            "ratio_to_raw": t_r / t_o, "compile_s": 0.0, "evals_per_s_per_thread": batch / t_o / threads}
+            "ratio_to_raw": ratio, "compile_s": 0.0, "evals_per_s_per_thread": batch / t_o / threads}
 
 
 def _options(iterations=None, ls_iterations=None, timestep=None):
