@@ -29,6 +29,23 @@ def _device():
     return f"{d.platform}:{getattr(d, 'device_kind', '')}".strip(":") + f" ({os.cpu_count()} cpus, {platform.processor() or platform.machine()})"
 
 
+def alternating(timers, repeats):
+    """Seconds of each callable in ``timers``, ``repeats`` times each, the order reversed every other
+    round (a b, b a, ...) so that a drift of the host's speed falls on all of them alike."""
+    times = [[] for _ in timers]
+    for i in range(repeats):
+        for k in (range(len(timers)) if i % 2 == 0 else reversed(range(len(timers)))):
+            t = time.perf_counter()
+            timers[k]()
+            times[k].append(time.perf_counter() - t)
+    return times
+
+
+def pair_ratio(a, b):
+    """Median over rounds of a[i] / b[i]: a ratio that survives a noisy machine."""
+    return statistics.median(x / y for x, y in zip(a, b))
+
+
 def bench_native(scene_key, batch, threads, repeats, steps=None):
     import jax.numpy as jnp
     import mujoco
@@ -44,39 +61,17 @@ def bench_native(scene_key, batch, threads, repeats, steps=None):
     if steps:
         ctrl = ctrl[:, :steps]
     N = ctrl.shape[1]
-    scene = ev.scene
-    raw_model = scene.model  # the plain scene: no sensors
+    raw_model = ev.scene.model  # the plain scene: no sensors
     raw_datas = [mujoco.MjData(raw_model) for _ in range(threads)]
-    d = mujoco.MjData(raw_model)
-    scene.reset(d)
-    spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
-    st = np.zeros(mujoco.mj_stateSize(raw_model, spec))
-    mujoco.mj_getState(raw_model, d, st, spec)
-    init = np.repeat(st[None], batch, 0)
+    init = np.repeat(ev._native.initial_state[None], batch, 0)  # sensors add no state: same start for both
     ev(g[:2])  # warm the jitted control/outcome functions
-    def time_raw():
-        t = time.perf_counter()
-        mj_rollout.rollout(raw_model, raw_datas, init, ctrl, initial_warmstart=np.zeros((batch, raw_model.nv)))
-        return time.perf_counter() - t
-
-    def time_ours():
-        t = time.perf_counter()
-        ev._native.run(ctrl) if steps else ev(g)
-        return time.perf_counter() - t
-
-    ours, raw = [], []
-    for i in range(repeats):  # pairs in alternating order (raw-ours, ours-raw): drift of the host's speed cancels
-        if i % 2:
-            ours.append(time_ours())
-            raw.append(time_raw())
-        else:
-            raw.append(time_raw())
-            ours.append(time_ours())
+    raw, ours = alternating([
+        lambda: mj_rollout.rollout(raw_model, raw_datas, init, ctrl, initial_warmstart=np.zeros((batch, raw_model.nv))),
+        lambda: ev._native.run(ctrl) if steps else ev(g)], repeats)
     t_o, t_r = statistics.median(ours), statistics.median(raw)
-    ratio = statistics.median(r / o for r, o in zip(raw, ours))  # per pair, then the median
     return {"scene": scene_key, "backend": "native", "batch": batch, "threads": threads, "device": _device(),
             "steps": N, "evals_per_s": batch / t_o, "steps_per_s": batch * N / t_o, "raw_steps_per_s": batch * N / t_r,
-            "ratio_to_raw": ratio, "compile_s": 0.0, "evals_per_s_per_thread": batch / t_o / threads}
+            "ratio_to_raw": pair_ratio(raw, ours), "compile_s": 0.0, "evals_per_s_per_thread": batch / t_o / threads}
 
 
 def _options(iterations=None, ls_iterations=None, timestep=None):

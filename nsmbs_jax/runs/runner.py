@@ -199,19 +199,18 @@ def run(config: RunConfig, out_dir: str, *, resume: bool = False, overwrite: boo
     if resume:
         template_states = _state_template(search, keys, hyper)
         g, tree = checkpoint.restore_latest(ck_dir, {"state": template_states, "host": host.tree()})
+        # Records after the checkpoint's generation go; with no usable checkpoint (stopped before the
+        # first, or every one unreadable) all of them go, and since a run is a function of its config,
+        # it starts over from generation 0.
+        _truncate_metrics(met_path, -1 if g is None else g)
+        repertoire.truncate(rep_path, -1 if g is None else g)
         if g is None:
-            # Stopped before its first checkpoint (or every one is unreadable): nothing of it can be
-            # continued, and a run is a function of its config, so it starts over from generation 0.
             print(f"nsmbs: no usable checkpoint in {ck_dir}; starting the run over from generation 0", file=sys.stderr)
-            _truncate_metrics(met_path, -1)
-            repertoire.truncate(rep_path, -1)
             states = initial_generation()
         else:
             states = jax.tree.map(jnp.asarray, tree["state"])
             host.load(tree["host"])
             start_gen = g
-            _truncate_metrics(met_path, g)
-            repertoire.truncate(rep_path, g)
     else:
         meta = config.to_dict()
         meta["backend"] = backend
