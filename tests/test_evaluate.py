@@ -36,14 +36,7 @@ def test_fixture_mjx_agrees_with_native(key):
     np.testing.assert_allclose(np.asarray(mj.components[:, :3]), np.asarray(nat.components[:, :3]), atol=0.01)
 
 
-# pairs where no grasp has been found yet although none is known to be impossible (issue 3's notes);
-# strict: adding the fixture makes this test fail until the pair is removed from here
-NOT_FOUND_YET = {"pepper/sphere"}
-
-
-@pytest.mark.parametrize("key", [pytest.param(k, marks=pytest.mark.xfail(strict=True, reason="no grasp found yet"))
-                                 if k in NOT_FOUND_YET else k for k in sorted(f"{r}/{o}" for r, o in
-                                                                               itertools.product(ROBOTS, OBJECTS))])
+@pytest.mark.parametrize("key", sorted(f"{r}/{o}" for r, o in itertools.product(ROBOTS, OBJECTS)))
 def test_every_pair_has_a_fixture_or_is_declared_ungraspable(key):
     """Each robot x object pair has a known-good grasp, or the robot's metadata says why it cannot."""
     r, o = key.split("/")

@@ -1,4 +1,5 @@
 """Runs: run directory format, exact resume (interrupt, kill -9, corrupt checkpoint), bad config, report."""
+import dataclasses
 import json
 import os
 import shutil
@@ -9,6 +10,7 @@ import pytest
 from nsmbs_jax.errors import InputError
 from nsmbs_jax.runs import RunConfig, run
 from nsmbs_jax.runs.repertoire import load_repertoire
+from nsmbs_jax.scenes import ROBOTS
 from nsmbs_jax.search import SearchConfig
 
 
@@ -202,3 +204,11 @@ def test_bad_vary_writes_nothing(tmp_path):
                       ({"sigma": []}, "no values"), ({"p_gene": [1.5]}, "p_gene must be a probability")):
         with pytest.raises(InputError, match=msg):
             small(vary=vary)
+
+
+def test_run_of_a_declared_ungraspable_pair_says_so(tmp_path, capsys, monkeypatch):
+    """A robot's ``cannot_grasp`` metadata reaches the user of a fresh run (one line on stderr)."""
+    spec = ROBOTS["kuka_iiwa14"]
+    monkeypatch.setitem(ROBOTS, "kuka_iiwa14", dataclasses.replace(spec, cannot_grasp={"gamepad": "a test says so"}))
+    run(small(seeds=1, generations=1), str(tmp_path / "run"), progress=False)
+    assert "kuka_iiwa14 is declared unable to grasp the gamepad" in capsys.readouterr().err

@@ -21,6 +21,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from ..errors import InputError
+from ..scenes import get_robot
 from . import checkpoint, repertoire
 from ..search.hyper import Hyper
 from .config import RunConfig
@@ -216,6 +217,10 @@ def run(config: RunConfig, out_dir: str, *, resume: bool = False, overwrite: boo
         meta["backend"] = backend
         meta["versions"] = _versions()
         _atomic_json(cfg_path, meta)
+        why = get_robot(config.robot).cannot_grasp.get(config.object)
+        if why:
+            print(f"nsmbs: note: {config.robot} is declared unable to grasp the {config.object} ({why}); "
+                  f"expect no successes", file=sys.stderr)
         states = initial_generation()
 
     target = config.generations

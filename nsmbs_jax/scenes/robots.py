@@ -166,7 +166,12 @@ ROBOTS: dict[str, RobotSpec] = {
         table_center=(0.37, 0.15, 0.60),
         table_size=(0.4, 0.8),
         object_xy=(0.22, 0.17),
-        cannot_grasp={},
+        # an empirical finding, not a proof: a fixture found later makes test_evaluate fail until this goes
+        cannot_grasp={
+            "sphere": "no grasp in about 84,000 evaluations (NSMBS, 8 seeds x 80 to 250 generations; shaped-"
+                      "fitness climbs; scripted approaches by 6-D IK); the closed fingertips reach about 2 cm "
+                      "below the palm, less than the ball's 2.75 cm radius, and push the rolling ball out",
+        },
     ),
 }
 
