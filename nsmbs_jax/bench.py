@@ -84,14 +84,15 @@ def _options(iterations=None, ls_iterations=None, timestep=None):
     return SceneOptions(**kw)
 
 
-def bench_mjx(scene_key, batch, repeats, iterations=None, ls_iterations=None, timestep=None):
+def bench_mjx(scene_key, batch, repeats, iterations=None, ls_iterations=None, timestep=None, backend="mjx"):
+    """Evaluations and physics steps per second of a jittable backend (``mjx`` or ``warp``) at one batch size."""
     import jax
     import jax.numpy as jnp
 
     from nsmbs_jax.evaluate import make_evaluator
     r, o = scene_key.split("/")
     opts = _options(iterations, ls_iterations, timestep)
-    ev = make_evaluator(r, o, "mjx", options=opts, chunk=batch)
+    ev = make_evaluator(r, o, backend, options=opts, chunk=batch)
     g = jnp.asarray(np.random.default_rng(0).uniform(-1, 1, (batch, ev.genome_size)), jnp.float32)
     f = jax.jit(ev.pure)
     t = time.perf_counter()
@@ -104,7 +105,7 @@ def bench_mjx(scene_key, batch, repeats, iterations=None, ls_iterations=None, ti
         times.append(time.perf_counter() - t)
     tm = statistics.median(times)
     N = ev.scene.n_steps + ev.scene.n_hold
-    return {"scene": scene_key, "backend": "mjx", "batch": batch, "threads": None, "device": _device(), "steps": N,
+    return {"scene": scene_key, "backend": backend, "batch": batch, "threads": None, "device": _device(), "steps": N,
             "solver": f"{opts.iterations}/{opts.ls_iterations}", "timestep": opts.timestep, "evals_per_s": batch / tm, "steps_per_s": batch * N / tm,
             "raw_steps_per_s": None, "ratio_to_raw": None, "compile_s": comp - tm}
 
@@ -118,7 +119,7 @@ def bench_search(scene_key, backend, generations, seeds, threads=None, iteration
     from nsmbs_jax.search import SearchConfig, make_search
     r, o = scene_key.split("/")
     opts = _options(iterations, ls_iterations, timestep)
-    ev = make_evaluator(r, o, backend, threads=threads, options=opts, chunk=50 * seeds if backend == "mjx" else 64)
+    ev = make_evaluator(r, o, backend, threads=threads, options=opts, chunk=50 * seeds if backend != "native" else 64)
     s = make_search(SearchConfig(), ev)
     keys = jax.vmap(jax.random.PRNGKey)(jax.numpy.arange(seeds))
     t = time.perf_counter()
@@ -182,7 +183,7 @@ def main(argv=None):
     p.add_argument("--threads", nargs="+", type=int, default=[1, 2])
     p.add_argument("--repeats", type=int, default=3)
     p.add_argument("--steps", type=int, default=None, help="cut episodes to this many steps (tiny runs)")
-    p.add_argument("--solver", nargs=2, type=int, action="append", help="mjx: solver iterations / line-search pair (repeatable; default: the scene's)")
+    p.add_argument("--solver", nargs=2, type=int, action="append", help="mjx/warp: solver iterations / line-search pair (repeatable; default: the scene's)")
     p.add_argument("--timestep", type=float, default=None, help="physics step in seconds (default: the scene's 0.005)")
     p.add_argument("--search", type=int, default=0, help="also time this many NSMBS generations (paper sizes)")
     p.add_argument("--search-seeds", type=int, default=1)
@@ -201,10 +202,10 @@ def main(argv=None):
                         print(json.dumps(rows[-1]), flush=True)
                 else:
                     for it in solvers:
-                        rows.append(bench_mjx(sc, b, a.repeats, *it, timestep=a.timestep))
+                        rows.append(bench_mjx(sc, b, a.repeats, *it, timestep=a.timestep, backend=be))
                         print(json.dumps(rows[-1]), flush=True)
             if a.search:
-                for it in (solvers if be == "mjx" else [(None, None)]):
+                for it in (solvers if be != "native" else [(None, None)]):
                     rows.append(bench_search(sc, be, a.search, a.search_seeds, threads=max(a.threads), iterations=it[0],
                                              ls_iterations=it[1], timestep=a.timestep))
                     print(json.dumps(rows[-1]), flush=True)

@@ -1,7 +1,8 @@
 """The evaluator contract: ``evaluate(genomes [B, G]) -> Outcome`` on either backend.
 
 ``make_evaluator(robot, object, backend=...)`` returns an :class:`Evaluator` whose ``__call__``
-runs a batch. With ``backend="mjx"`` the call is a pure JAX function (``Evaluator.pure``) that a
+runs a batch. With ``backend="mjx"`` (MJX's JAX implementation) or ``backend="warp"`` (MJX's MuJoCo
+Warp implementation, CUDA kernels) the call is a pure JAX function (``Evaluator.pure``) that a
 search can call inside its own ``jit``; with ``backend="native"`` it runs MuJoCo's C rollouts on
 host threads (controls and outcomes are still computed by the same JAX functions).
 """
@@ -19,7 +20,8 @@ from .policy import PolicyParams, batch_controls
 from .rollout.record import Record
 from .scenes import SceneOptions, build_scene
 
-BACKENDS = ("native", "mjx")
+BACKENDS = ("native", "mjx", "warp")
+JITTABLE = ("mjx", "warp")  # backends whose evaluation is a pure JAX function
 
 
 def default_backend() -> str:
@@ -42,6 +44,10 @@ class Evaluator:
         if self.backend == "native":
             from .rollout.native import NativeEvaluator
             self._native = NativeEvaluator(s, threads=self.threads)
+        elif self.backend == "warp":
+            from .rollout.warp_backend import make_batch_rollout
+            self._rollout = lambda ctrl: make_batch_rollout(s, ctrl.shape[0])(ctrl)
+            self._jit_pure = jax.jit(self.pure)
         else:
             from .rollout.mjx_backend import make_rollout
             self._rollout = jax.vmap(make_rollout(s))
@@ -61,10 +67,10 @@ class Evaluator:
         return g
 
     def pure(self, genomes) -> Outcome:
-        """MJX only: jittable ``genomes [B, G] -> Outcome``, evaluated in fixed chunks (B % chunk == 0),
-        so an episode's result does not depend on the batch it came in."""
-        if self.backend != "mjx":
-            raise RuntimeError("Evaluator.pure is the MJX path; the native backend runs on host threads")
+        """MJX and Warp only: jittable ``genomes [B, G] -> Outcome``, evaluated in fixed chunks
+        (B % chunk == 0), so an episode's result does not depend on the batch it came in."""
+        if self.backend not in JITTABLE:
+            raise RuntimeError("Evaluator.pure is the MJX/Warp path; the native backend runs on host threads")
         B = genomes.shape[0]
         c = min(self.chunk, B)
         if B % c:
@@ -106,6 +112,10 @@ def make_evaluator(robot: str, obj: str, backend: str | None = None, *, threads:
         raise InputError(f"unknown backend '{backend}' (known: {', '.join(BACKENDS)})")
     if threads is not None and threads < 1:
         raise InputError(f"threads must be >= 1, got {threads}")
+    if backend == "warp":
+        from .rollout.warp_backend import available
+        if available():
+            raise InputError(available())
     scene = build_scene(robot, obj, options)
     return Evaluator(scene=scene, policy=PolicyParams.from_scene(scene, interpolation), backend=backend,
                      threads=threads, chunk=chunk)

@@ -137,3 +137,10 @@ def test_bad_genomes_and_backend():
         make_evaluator("kuka_iiwa14", "cube", "cuda-magic")
     with pytest.raises(InputError, match="unknown robot"):
         make_evaluator("r2d2", "cube", "native")
+
+
+def test_warp_backend_without_warp_lang_says_how_to_get_it(monkeypatch):
+    import sys
+    monkeypatch.setitem(sys.modules, "warp", None)  # `import warp` now raises ImportError
+    with pytest.raises(InputError, match=r"needs the warp-lang package \(pip install 'nsmbs_jax\[warp\]'\)"):
+        make_evaluator("kuka_iiwa14", "cube", "warp")

@@ -126,7 +126,7 @@ def run(config: RunConfig, out_dir: str, *, resume: bool = False, overwrite: boo
             config = dataclasses.replace(config, generations=generations)
     backend = config.backend or default_backend()
     ev = make_evaluator(config.robot, config.object, backend, threads=config.threads, interpolation=config.interpolation)
-    devs = jax.devices() if backend == "mjx" else []
+    devs = jax.devices() if backend == "mjx" else []  # warp: one device (its FFI calls are not sharded here)
     R = config.runs
     scfg = config.search_config()
     search = make_search(scfg, ev, devices=devs if len(devs) > 1 and R % len(devs) == 0 else None)

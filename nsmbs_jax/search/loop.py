@@ -57,7 +57,7 @@ class Search:
         self._init = jax.jit(jax.vmap(a.init))
         self._ask = jax.jit(jax.vmap(a.ask))
         self._tell = jax.jit(jax.vmap(a.tell))
-        self.pure = getattr(self.evaluate, "backend", "native") == "mjx"
+        self.pure = getattr(self.evaluate, "backend", "native") != "native"  # mjx, warp: inside the jit
         self.mesh = None
         if self.pure:
             step, scan, init = self._pure_step, self._pure_scan, self._pure_init

@@ -1,0 +1,94 @@
+"""``warp`` backend: MJX's MuJoCo Warp implementation (``mjx.put_model(..., impl="warp")``), jittable.
+
+The same ``jax.lax.scan`` over steps and ``vmap`` over episodes as the ``mjx`` backend, but every
+step runs MuJoCo Warp's CUDA (or CPU) kernels, called from JAX through XLA's FFI. It runs the
+scene with the native backend's sensors (``rollout.sensors``), so its record comes from the same
+contact, frame and actuator-force sensors as the C rollouts, parsed by the same code.
+
+MuJoCo Warp keeps one contact pool for all worlds of a call and a fixed constraint budget per
+world: :data:`CONTACTS_PER_WORLD` and :func:`constraint_budget` size them from the scene. An
+episode whose world overflows either budget (MuJoCo Warp's ``overflow`` bits) is marked not
+``finite`` from that step on, so it counts as unstable, never as a silently wrong result.
+
+Needs the optional ``warp-lang`` package (``pip install 'nsmbs_jax[warp]'``).
+"""
+from __future__ import annotations
+
+import functools
+import os
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from . import sensors
+from .record import Record
+
+#: contact slots per world in MuJoCo Warp's shared pool (the 15 scenes peak at 4 to 18 contacts
+#: in random episodes; a firm grasp adds a few per finger pad)
+CONTACTS_PER_WORLD = 48
+
+
+def constraint_budget(model, contacts: int = CONTACTS_PER_WORLD) -> int:
+    """Constraint rows per world: 4 pyramidal friction rows per contact plus every joint limit and equality."""
+    return 4 * contacts + 2 * int(model.njnt) + 6 * int(model.neq) + 8
+
+
+def available() -> str | None:
+    """``None`` if the warp backend can run here, else a one-line reason."""
+    try:
+        import warp
+    except Exception as exc:  # ImportError, or a broken binary
+        return f"the warp backend needs the warp-lang package (pip install 'nsmbs_jax[warp]'): {str(exc).splitlines()[0]}"
+    if not os.environ.get("NSMBS_WARP_VERBOSE"):
+        warp.config.quiet = True  # no banner and no line per kernel module (NSMBS_WARP_VERBOSE=1 keeps them)
+        warp.config.log_level = getattr(warp, "LOG_WARNING", warp.config.log_level)
+    return None
+
+
+@functools.lru_cache(maxsize=16)
+def put_scene(scene):
+    """``(sensor MjModel, MJX Warp model)`` of a scene; raises a one-line error if MuJoCo Warp cannot run it."""
+    from mujoco import mjx
+
+    from ..errors import InputError
+    why = available()
+    if why:
+        raise InputError(why)
+    m = sensors.sensor_model(scene)
+    try:
+        with jax.ensure_compile_time_eval():
+            return m, mjx.put_model(m, impl="warp")
+    except Exception as exc:
+        raise InputError(f"MuJoCo Warp cannot run scene {scene.name}: {str(exc).splitlines()[0]}") from None
+
+
+@functools.lru_cache(maxsize=64)
+def make_batch_rollout(scene, nworld: int, contacts: int = CONTACTS_PER_WORLD):
+    """Returns ``rollout(ctrl [nworld, N, nu]) -> Record [nworld, N, ...]`` (pure and jittable).
+
+    ``nworld`` is fixed because MuJoCo Warp sizes its contact pool for all worlds of the call.
+    """
+    from mujoco import mjx
+    m, mx = put_scene(scene)
+    with jax.ensure_compile_time_eval():  # concrete arrays, even when first called inside a jit trace
+        d0 = mjx.make_data(m, impl="warp", naconmax=contacts * nworld, njmax=constraint_budget(m, contacts))
+        d0 = d0.replace(qpos=jnp.asarray(scene.initial_qpos(), jnp.float32),
+                        ctrl=jnp.asarray(scene.ctrl_open, jnp.float32))
+
+    def one(ctrl):
+        def step(d, u):
+            d = mjx.step(mx, d.replace(ctrl=u))
+            return d, (d.sensordata, d._impl.overflow != 0)
+        _, out = jax.lax.scan(step, d0, ctrl)
+        return out
+
+    def rollout(ctrl) -> Record:
+        if ctrl.shape[0] != nworld:
+            raise ValueError(f"this rollout runs {nworld} worlds, got a batch of {ctrl.shape[0]}")
+        sd, overflow = jax.vmap(one)(ctrl)
+        rec = sensors.parse(scene, m, sd, jnp)
+        ok = jnp.cumprod((~overflow).astype(jnp.int32), axis=1).astype(bool)
+        return rec._replace(finite=rec.finite & ok)
+
+    return rollout

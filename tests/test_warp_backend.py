@@ -1,0 +1,67 @@
+"""The ``warp`` backend (MJX's MuJoCo Warp implementation), here on Warp's CPU device: it must give
+the native backend's outcomes on the grasp fixtures, share its sensor parser, and flag overflows.
+
+Warp's CPU kernels are slow (about 100 steps/s here), so only a few whole episodes run."""
+import jax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+from helpers import FIXTURES, evaluator, fixture_genomes
+
+pytest.importorskip("warp", reason="the warp backend's tests need warp-lang (in the test extra)")
+
+from nsmbs_jax.rollout import sensors, warp_backend  # noqa: E402
+
+
+@pytest.mark.timeout(900)
+@pytest.mark.parametrize("key", ["kuka_iiwa14/cube", "baxter/mug"])
+def test_warp_fixture_agrees_with_native(key):
+    """Same success/failure as native on the known-good grasp and its near miss, the object's final
+    position within 5 mm, and (mug) the same grasp style."""
+    r, o = key.split("/")
+    g = fixture_genomes(key)
+    nat = evaluator(r, o, "native")(g)
+    wp = evaluator(r, o, "warp")(g)
+    assert np.asarray(wp.success).tolist() == np.asarray(nat.success).tolist() == [True, False]
+    assert bool(wp.touched[1]) == FIXTURES[key]["near_miss_touches"]
+    np.testing.assert_allclose(np.asarray(wp.components[:, :3]), np.asarray(nat.components[:, :3]), atol=0.005)
+    np.testing.assert_array_equal(np.asarray(wp.style), np.asarray(nat.style))
+
+
+def test_contact_overflow_makes_the_episode_unstable():
+    """With one contact slot per world the cube's four table contacts overflow MuJoCo Warp's pool at
+    the first step: the episode must come back not finite (so invalid), never silently wrong."""
+    ev = evaluator("kuka_iiwa14", "cube", "native")
+    ctrl, _ = ev._controls(jnp.asarray(fixture_genomes("kuka_iiwa14/cube")))
+    ctrl = ctrl[:, :20]
+    ok = jax.jit(warp_backend.make_batch_rollout(ev.scene, 2))(ctrl)
+    assert np.asarray(ok.finite).all() and np.asarray(ok.obj_table).all()
+    starved = jax.jit(warp_backend.make_batch_rollout(ev.scene, 2, contacts=1))(ctrl)
+    assert not np.asarray(starved.finite).any()
+
+
+def test_warp_rollout_rejects_another_batch_size():
+    ev = evaluator("kuka_iiwa14", "cube", "native")
+    with pytest.raises(ValueError, match="runs 2 worlds, got a batch of 3"):
+        warp_backend.make_batch_rollout(ev.scene, 2)(jnp.zeros((3, 5, ev.scene.model.nu)))
+
+
+def test_sensor_parser_is_the_same_in_numpy_and_jax():
+    """The native backend parses sensors in numpy, the warp backend in jax.numpy: same record."""
+    ev = evaluator("baxter", "mug", "native")
+    m = ev._native.model
+    rng = np.random.default_rng(0)
+    sd = rng.normal(size=(3, 40, m.nsensordata))
+    clock = m.sensor_adr[m.nsensor - 1]
+    sd[..., clock] = np.arange(40) * m.opt.timestep
+    sd[1, 25:, clock] = 0.0  # a reset in episode 1 at step 25
+    sd[2, 10, 0] = np.nan  # a non-finite value in episode 2 at step 10
+    sd = sd.astype(np.float32)
+    a = sensors.parse(ev.scene, m, sd)
+    b = sensors.parse(ev.scene, m, jnp.asarray(sd), jnp)
+    for k, x, y in zip(a._fields, a, b):
+        np.testing.assert_allclose(np.asarray(y), x, rtol=1e-5, atol=1e-6, err_msg=k)
+    assert a.finite[0].all() and a.finite[1, :25].all() and not a.finite[1, 25:].any()
+    assert a.finite[2, :10].all() and not a.finite[2, 10:].any()
+    assert set(np.unique(a.parts[0])) <= set(range(16))
