@@ -2,10 +2,11 @@
 # GPU measurements for benchmarks/RESULTS.md, run on the device machine from the repo root:
 #   bash benchmarks/gpu_probe.sh            (writes JSON rows to $OUT, or ./gpu_out)
 # Needs the py3.12 wheels of mujoco-core / mujoco-mjx / trimesh / yourdfpy in .whm/ (or all of
-# .whl/; see the README). The warp backend also needs warp-lang, whose wheel (149 MB) is over one
-# call's 64 MiB: it travels as an xz'd tar of its package (without its CPU compiler, tests and
-# examples) cut in two: .wpa/part00 with the wheels in a first call (any mode), kept in /tmp/wp,
-# and .wpb/part01 in the next call on the same warm machine (mode warp-only).
+# .whl/). The warp backend also needs warp-lang, whose wheel (149 MB) is over one call's 64 MiB:
+# it travels as an xz'd tar of its package (without its CPU compiler, tests and examples) cut in
+# two: .wpa/part00 with the wheels in a first call (any mode), kept in /tmp/wp, and .wpb/part01 in
+# the next call on the same warm machine (mode warp-only). How to make them: benchmarks/RESULTS.md,
+# GPU section.
 set -u
 OUT=${OUT:-gpu_out}; mkdir -p "$OUT"
 if [ -d .wpa ]; then mkdir -p /tmp/wp && cp .wpa/* /tmp/wp/; fi
@@ -30,9 +31,11 @@ experiments() {
   cp /tmp/runs/multi/report/figures/sample_efficiency_per_generation.png /tmp/runs/multi/report/figures/mug_styles.png "$OUT/"
 }
 warp() {
+  # the search first: its program also compiles MuJoCo Warp's CUDA kernels (NVRTC; in the first
+  # measurement a physics sweep run first printed no row in 170 s); the sweep then finds them cached
   W="python3 benchmarks/throughput.py --scenes kuka_iiwa14/cube --backends warp --repeats 2"
-  timeout ${WPHYS_TIMEOUT:-170} $W --batches 512 4096 16384 --json "$OUT/warp_default.json" 2>&1 | grep -v -i "warning\|^Module" | tee -a "$OUT/bench.log" | tail -4
-  timeout ${WSEARCH_TIMEOUT:-120} $W --batches --search 10 --search-seeds 10 --json "$OUT/warp_search.json" 2>&1 | grep -v -i "warning\|^Module" | tee -a "$OUT/bench.log" | tail -4
+  timeout ${WSEARCH_TIMEOUT:-300} $W --batches --search 10 --search-seeds 10 --json "$OUT/warp_search.json" 2>&1 | grep -v -i "warning\|^Module\|linesearch" | tee -a "$OUT/bench.log" | tail -4
+  timeout ${WPHYS_TIMEOUT:-200} $W --batches ${WBATCHES:-4096 16384} --json "$OUT/warp_default.json" 2>&1 | grep -v -i "warning\|^Module\|linesearch" | tee -a "$OUT/bench.log" | tail -4
 }
 case "${1:-all}" in
   gpu|warp-only)
@@ -43,7 +46,7 @@ case "${1:-all}" in
     EXP=$!
     ;;&
   gpu|all|both|physics)
-    timeout ${PHYS_TIMEOUT:-180} $B --batches 512 4096 16384 --json "$OUT/mjx_default.json" 2>&1 | grep -v Warning | tee -a "$OUT/bench.log" | tail -4
+    timeout ${PHYS_TIMEOUT:-180} $B --batches ${BATCHES:-512 4096 16384} --json "$OUT/mjx_default.json" 2>&1 | grep -v Warning | tee -a "$OUT/bench.log" | tail -4
     [ -n "${SOLVER_VARIANTS:-}" ] && timeout 120 $B --batches 512 4096 --solver 2 4 --json "$OUT/mjx_s24.json" 2>&1 | grep -v Warning | tee -a "$OUT/bench.log" | tail -3
     ;;&
   gpu|all|both|search)
