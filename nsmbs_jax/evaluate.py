@@ -44,13 +44,13 @@ class Evaluator:
         if self.backend == "native":
             from .rollout.native import NativeEvaluator
             self._native = NativeEvaluator(s, threads=self.threads)
-        elif self.backend == "warp":
-            from .rollout.warp_backend import make_batch_rollout
-            self._rollout = lambda ctrl: make_batch_rollout(s, ctrl.shape[0])(ctrl)
-            self._jit_pure = jax.jit(self.pure)
         else:
-            from .rollout.mjx_backend import make_rollout
-            self._rollout = jax.vmap(make_rollout(s))
+            if self.backend == "warp":
+                from .rollout.warp_backend import make_batch_rollout
+                self._rollout = lambda ctrl: make_batch_rollout(s, ctrl.shape[0])(ctrl)
+            else:
+                from .rollout.mjx_backend import make_rollout
+                self._rollout = jax.vmap(make_rollout(s))
             self._jit_pure = jax.jit(self.pure)
 
     @property
@@ -114,8 +114,9 @@ def make_evaluator(robot: str, obj: str, backend: str | None = None, *, threads:
         raise InputError(f"threads must be >= 1, got {threads}")
     if backend == "warp":
         from .rollout.warp_backend import available
-        if available():
-            raise InputError(available())
+        why = available()
+        if why:
+            raise InputError(why)
     scene = build_scene(robot, obj, options)
     return Evaluator(scene=scene, policy=PolicyParams.from_scene(scene, interpolation), backend=backend,
                      threads=threads, chunk=chunk)

@@ -65,3 +65,13 @@ def test_sensor_parser_is_the_same_in_numpy_and_jax():
     assert a.finite[0].all() and a.finite[1, :25].all() and not a.finite[1, 25:].any()
     assert a.finite[2, :10].all() and not a.finite[2, 10:].any()
     assert set(np.unique(a.parts[0])) <= set(range(16))
+
+
+def test_warp_repeats_bit_for_bit_on_the_cpu_device():
+    """Two calls with the same controls give the same record (a GPU run is not promised this)."""
+    ev = evaluator("baxter", "cube", "native")
+    ctrl, _ = ev._controls(jnp.asarray(np.random.default_rng(3).uniform(-1, 1, (2, ev.genome_size))))
+    f = jax.jit(warp_backend.make_batch_rollout(ev.scene, 2))
+    a, b = f(ctrl[:, :60]), f(ctrl[:, :60])
+    for k, x, y in zip(a._fields, a, b):
+        np.testing.assert_array_equal(np.asarray(x), np.asarray(y), err_msg=k)

@@ -10,7 +10,10 @@ world: :data:`CONTACTS_PER_WORLD` and :func:`constraint_budget` size them from t
 episode whose world overflows either budget (MuJoCo Warp's ``overflow`` bits) is marked not
 ``finite`` from that step on, so it counts as unstable, never as a silently wrong result.
 
-Needs the optional ``warp-lang`` package (``pip install 'nsmbs_jax[warp]'``).
+The worlds of one call share the contact pool, and on a GPU MuJoCo Warp fills it with atomics,
+so contacts may come in a different order from run to run: unlike ``native`` (bit-identical at any
+thread count), a ``warp`` run is not promised to repeat bit for bit on a GPU (not measured yet; on
+Warp's CPU device it does). Needs the optional ``warp-lang`` package (``pip install 'nsmbs_jax[warp]'``).
 """
 from __future__ import annotations
 
@@ -19,7 +22,6 @@ import os
 
 import jax
 import jax.numpy as jnp
-import numpy as np
 
 from . import sensors
 from .record import Record
