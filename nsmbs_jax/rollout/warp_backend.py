@@ -13,7 +13,7 @@ episode whose world overflows either budget (MuJoCo Warp's ``overflow`` bits) is
 The worlds of one call share the contact pool, and on a GPU MuJoCo Warp fills it with atomics,
 so contacts may come in a different order from run to run: unlike ``native`` (bit-identical at any
 thread count), a ``warp`` run is not promised to repeat bit for bit on a GPU (not measured yet; on
-Warp's CPU device it does). Needs the optional ``warp-lang`` package (``pip install 'nsmbs_jax[warp]'``).
+Warp's CPU device it does, ``tests/test_warp_backend.py``). Needs the optional ``warp-lang`` package (``pip install 'nsmbs_jax[warp]'``).
 """
 from __future__ import annotations
 
