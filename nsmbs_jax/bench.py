@@ -115,11 +115,11 @@ def bench_search(scene_key, backend, generations, seeds, threads=None, iteration
     """Wall time of ``generations`` NSMBS generations at paper sizes and the share outside physics."""
     import jax
 
-    from nsmbs_jax.evaluate import make_evaluator
+    from nsmbs_jax.evaluate import JITTABLE, make_evaluator
     from nsmbs_jax.search import SearchConfig, make_search
     r, o = scene_key.split("/")
     opts = _options(iterations, ls_iterations, timestep)
-    ev = make_evaluator(r, o, backend, threads=threads, options=opts, chunk=50 * seeds if backend != "native" else 64)
+    ev = make_evaluator(r, o, backend, threads=threads, options=opts, chunk=50 * seeds if backend in JITTABLE else 64)
     s = make_search(SearchConfig(), ev)
     keys = jax.vmap(jax.random.PRNGKey)(jax.numpy.arange(seeds))
     t = time.perf_counter()
@@ -191,6 +191,7 @@ def main(argv=None):
     p.add_argument("--markdown")
     a = p.parse_args(argv)
     import nsmbs_jax  # noqa: F401  (XLA flags before jax starts)
+    from nsmbs_jax.evaluate import JITTABLE
     rows = []
     solvers = [tuple(x) for x in a.solver] if a.solver else [(None, None)]
     for sc in a.scenes:
@@ -205,7 +206,7 @@ def main(argv=None):
                         rows.append(bench_mjx(sc, b, a.repeats, *it, timestep=a.timestep, backend=be))
                         print(json.dumps(rows[-1]), flush=True)
             if a.search:
-                for it in (solvers if be != "native" else [(None, None)]):
+                for it in (solvers if be in JITTABLE else [(None, None)]):
                     rows.append(bench_search(sc, be, a.search, a.search_seeds, threads=max(a.threads), iterations=it[0],
                                              ls_iterations=it[1], timestep=a.timestep))
                     print(json.dumps(rows[-1]), flush=True)

@@ -15,6 +15,7 @@ import numpy as np
 
 from .algorithms import ALGORITHMS
 from ..errors import InputError
+from ..evaluate import JITTABLE
 from .config import SearchConfig
 from .hyper import Hyper
 
@@ -57,7 +58,7 @@ class Search:
         self._init = jax.jit(jax.vmap(a.init))
         self._ask = jax.jit(jax.vmap(a.ask))
         self._tell = jax.jit(jax.vmap(a.tell))
-        self.pure = getattr(self.evaluate, "backend", "native") != "native"  # mjx, warp: inside the jit
+        self.pure = getattr(self.evaluate, "backend", "native") in JITTABLE  # evaluated inside the jit
         self.mesh = None
         if self.pure:
             step, scan, init = self._pure_step, self._pure_scan, self._pure_init
