@@ -84,8 +84,11 @@ def _options(iterations=None, ls_iterations=None, timestep=None):
     return SceneOptions(**kw)
 
 
-def bench_mjx(scene_key, batch, repeats, iterations=None, ls_iterations=None, timestep=None, backend="mjx"):
-    """Evaluations and physics steps per second of a jittable backend (``mjx`` or ``warp``) at one batch size."""
+def bench_mjx(scene_key, batch, repeats, iterations=None, ls_iterations=None, timestep=None, backend="mjx",
+              raw_ceiling=True):
+    """Evaluations and physics steps per second of a jittable backend (``mjx`` or ``warp``) at one batch
+    size; for ``warp`` also raw MuJoCo Warp with the same controls (:func:`raw_warp`), interleaved,
+    and the ratio."""
     import jax
     import jax.numpy as jnp
 
@@ -98,16 +101,20 @@ def bench_mjx(scene_key, batch, repeats, iterations=None, ls_iterations=None, ti
     t = time.perf_counter()
     jax.block_until_ready(f(g))
     comp = time.perf_counter() - t
-    times = []
-    for _ in range(repeats):
-        t = time.perf_counter()
-        jax.block_until_ready(f(g))
-        times.append(time.perf_counter() - t)
-    tm = statistics.median(times)
+    ours = [lambda: jax.block_until_ready(f(g))]
+    if backend == "warp" and raw_ceiling:
+        ctrl, _ = ev._controls(g)
+        from nsmbs_jax.rollout.warp_raw import raw_warp
+        ours.append(raw_warp(ev.scene, np.asarray(ctrl)))
+    times = alternating(ours, repeats)
+    tm = statistics.median(times[0])
     N = ev.scene.n_steps + ev.scene.n_hold
+    raw = ratio = None
+    if len(times) > 1:
+        raw, ratio = batch * N / statistics.median(times[1]), pair_ratio(times[1], times[0])
     return {"scene": scene_key, "backend": backend, "batch": batch, "threads": None, "device": _device(), "steps": N,
             "solver": f"{opts.iterations}/{opts.ls_iterations}", "timestep": opts.timestep, "evals_per_s": batch / tm, "steps_per_s": batch * N / tm,
-            "raw_steps_per_s": None, "ratio_to_raw": None, "compile_s": comp - tm}
+            "raw_steps_per_s": raw, "ratio_to_raw": ratio, "compile_s": comp - tm}
 
 
 def bench_search(scene_key, backend, generations, seeds, threads=None, iterations=None, ls_iterations=None,
@@ -194,27 +201,28 @@ def main(argv=None):
     from nsmbs_jax.evaluate import JITTABLE
     rows = []
     solvers = [tuple(x) for x in a.solver] if a.solver else [(None, None)]
+
+    def add(row):  # the JSON file is rewritten after every row, so a run cut short keeps what it measured
+        rows.append(row)
+        print(json.dumps(row), flush=True)
+        if a.json:
+            with open(a.json, "w") as fh:
+                json.dump(rows, fh, indent=1)
     for sc in a.scenes:
         for be in a.backends:
             for b in a.batches:
                 if be == "native":
                     for th in a.threads:
-                        rows.append(bench_native(sc, b, th, a.repeats, a.steps))
-                        print(json.dumps(rows[-1]), flush=True)
+                        add(bench_native(sc, b, th, a.repeats, a.steps))
                 else:
                     for it in solvers:
-                        rows.append(bench_mjx(sc, b, a.repeats, *it, timestep=a.timestep, backend=be))
-                        print(json.dumps(rows[-1]), flush=True)
+                        add(bench_mjx(sc, b, a.repeats, *it, timestep=a.timestep, backend=be))
             if a.search:
                 for it in (solvers if be in JITTABLE else [(None, None)]):
-                    rows.append(bench_search(sc, be, a.search, a.search_seeds, threads=max(a.threads), iterations=it[0],
-                                             ls_iterations=it[1], timestep=a.timestep))
-                    print(json.dumps(rows[-1]), flush=True)
+                    add(bench_search(sc, be, a.search, a.search_seeds, threads=max(a.threads), iterations=it[0],
+                                     ls_iterations=it[1], timestep=a.timestep))
     md = markdown(rows)
     print(md)
-    if a.json:
-        with open(a.json, "w") as fh:
-            json.dump(rows, fh, indent=1)
     if a.markdown:
         with open(a.markdown, "w") as fh:
             fh.write(md + "\n")

@@ -75,3 +75,45 @@ def test_warp_repeats_bit_for_bit_on_the_cpu_device():
     a, b = f(ctrl[:, :60]), f(ctrl[:, :60])
     for k, x, y in zip(a._fields, a, b):
         np.testing.assert_array_equal(np.asarray(x), np.asarray(y), err_msg=k)
+
+
+def test_solver_iteration_cap_is_not_an_overflow(monkeypatch):
+    """A solver capped at one iteration with zero tolerance sets MuJoCo Warp's ITERATIONS bit on
+    every step with contacts; MuJoCo's C solver just stops there too, so the episode must stay
+    finite. The raw bits are checked to be set, so the test cannot pass vacuously."""
+    from mujoco import mjx
+
+    from nsmbs_jax.scenes import SceneOptions, build_scene
+    scene = build_scene("kuka_iiwa14", "cube", SceneOptions(iterations=1, ls_iterations=1))
+    m = sensors.sensor_model(scene)
+    m.opt.tolerance = 0.0
+    mx = warp_backend.put_model(m)
+    monkeypatch.setattr(warp_backend, "put_scene", lambda s: (m, mx))
+    d = mjx.make_data(m, impl="warp", naconmax=2 * warp_backend.CONTACTS_PER_WORLD,
+                      njmax=warp_backend.constraint_budget(m))
+    d = d.replace(qpos=jnp.asarray(scene.initial_qpos(), jnp.float32))
+    bits = int(jax.jit(lambda d: jax.lax.fori_loop(0, 5, lambda i, d: mjx.step(mx, d), d)._impl.overflow)(d))
+    assert bits & warp_backend.not_an_overflow(), "the capped solver set no iteration bit"
+    assert not bits & ~warp_backend.not_an_overflow()
+    ctrl = jnp.tile(jnp.asarray(scene.ctrl_open, jnp.float32), (2, 5, 1))
+    rec = jax.jit(warp_backend.make_batch_rollout(scene, 2))(ctrl)
+    assert np.asarray(rec.finite).all()
+
+
+def test_raw_warp_ceiling_runs_the_same_episodes():
+    """The benchmark's raw MuJoCo Warp ceiling must simulate what the backend simulates: the same
+    controls from the same start give the C rollout's final state (float32 on Warp, so within 1e-3)."""
+    import mujoco
+    from mujoco import rollout as mj_rollout
+
+    from nsmbs_jax.rollout.warp_raw import raw_warp
+    ev = evaluator("kuka_iiwa14", "cube", "native")
+    ctrl, _ = ev._controls(jnp.asarray(fixture_genomes("kuka_iiwa14/cube")))
+    ctrl = np.asarray(ctrl, np.float64)[:, :60]
+    run = raw_warp(ev.scene, ctrl)
+    run()  # a second run starts again from the start state
+    m = ev.scene.model  # plain, as the ceiling runs it; sensors add no state
+    init = np.repeat(ev._native.initial_state[None], 2, 0)
+    state, _ = mj_rollout.rollout(m, mujoco.MjData(m), init, ctrl)
+    qpos_c = state[:, -1, 1:1 + m.nq]  # full-physics state: time, then qpos
+    np.testing.assert_allclose(run.data.qpos.numpy(), qpos_c, atol=1e-3)

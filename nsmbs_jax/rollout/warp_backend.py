@@ -7,8 +7,11 @@ contact, frame and actuator-force sensors as the C rollouts, parsed by the same 
 
 MuJoCo Warp keeps one contact pool for all worlds of a call and a fixed constraint budget per
 world: :data:`CONTACTS_PER_WORLD` and :func:`constraint_budget` size them from the scene. An
-episode whose world overflows either budget (MuJoCo Warp's ``overflow`` bits) is marked not
-``finite`` from that step on, so it counts as unstable, never as a silently wrong result.
+episode whose world overflows a budget (MuJoCo Warp's ``overflow`` bits, less the two that only
+say the solver or its line search used all its iterations, :func:`not_an_overflow`, as MuJoCo's C
+solver may do on any step) is marked not ``finite`` from that step on, so it counts as unstable,
+never as a silently wrong result. MuJoCo Warp's in-kernel overflow prints are off unless
+``NSMBS_WARP_VERBOSE`` is set.
 
 The worlds of one call share the contact pool, and on a GPU MuJoCo Warp fills it with atomics,
 so contacts may come in a different order from run to run: unlike ``native`` (bit-identical at any
@@ -31,6 +34,18 @@ from .record import Record
 CONTACTS_PER_WORLD = 48
 
 
+def _overflow_types():
+    from mujoco.mjx.third_party.mujoco_warp._src.types import OverflowType
+    return OverflowType
+
+
+def not_an_overflow() -> int:
+    """MuJoCo Warp's overflow bits that are not overflows: the constraint solver or its line search
+    stopped at its iteration cap (the result is the solver's best so far, as in MuJoCo's C solver)."""
+    t = _overflow_types()
+    return int(t.ITERATIONS | t.LS_ITERATIONS)
+
+
 def constraint_budget(model, contacts: int = CONTACTS_PER_WORLD) -> int:
     """Constraint rows per world: 4 pyramidal friction rows per contact plus every joint limit and equality."""
     return 4 * contacts + 2 * int(model.njnt) + 6 * int(model.neq) + 8
@@ -48,19 +63,28 @@ def available() -> str | None:
     return None
 
 
+def put_model(m):
+    """MJX Warp model of an ``MjModel``, with MuJoCo Warp's in-kernel overflow prints off (unless
+    ``NSMBS_WARP_VERBOSE``): a printf per world and step ("linesearch iterations limit reached")
+    floods the log and costs GPU time, while the overflow bits themselves are still set and read."""
+    from mujoco import mjx
+    with jax.ensure_compile_time_eval():
+        mx = mjx.put_model(m, impl="warp")
+    if not os.environ.get("NSMBS_WARP_VERBOSE"):
+        mx = mx.replace(opt=mx.opt.replace(_impl=mx.opt._impl.replace(warn_overflow=0)))
+    return mx
+
+
 @functools.lru_cache(maxsize=16)
 def put_scene(scene):
     """``(sensor MjModel, MJX Warp model)`` of a scene; raises a one-line error if MuJoCo Warp cannot run it."""
-    from mujoco import mjx
-
     from ..errors import InputError
     why = available()
     if why:
         raise InputError(why)
     m = sensors.sensor_model(scene)
     try:
-        with jax.ensure_compile_time_eval():
-            return m, mjx.put_model(m, impl="warp")
+        return m, put_model(m)
     except Exception as exc:
         raise InputError(f"MuJoCo Warp cannot run scene {scene.name}: {str(exc).splitlines()[0]}") from None
 
@@ -73,6 +97,7 @@ def make_batch_rollout(scene, nworld: int, contacts: int = CONTACTS_PER_WORLD):
     """
     from mujoco import mjx
     m, mx = put_scene(scene)
+    real = ~not_an_overflow()
     with jax.ensure_compile_time_eval():  # concrete arrays, even when first called inside a jit trace
         d0 = mjx.make_data(m, impl="warp", naconmax=contacts * nworld, njmax=constraint_budget(m, contacts))
         d0 = d0.replace(qpos=jnp.asarray(scene.initial_qpos(), jnp.float32),
@@ -81,7 +106,7 @@ def make_batch_rollout(scene, nworld: int, contacts: int = CONTACTS_PER_WORLD):
     def one(ctrl):
         def step(d, u):
             d = mjx.step(mx, d.replace(ctrl=u))
-            return d, (d.sensordata, d._impl.overflow != 0)
+            return d, (d.sensordata, (d._impl.overflow & real) != 0)
         _, out = jax.lax.scan(step, d0, ctrl)
         return out
 

@@ -1,0 +1,59 @@
+"""Raw MuJoCo Warp, nothing of ours: the ceiling that ``nsmbs bench`` compares the ``warp`` backend with.
+
+Imported only by the benchmark (it needs warp-lang). No ``from __future__ import annotations``
+here: Warp reads the kernels' annotations as types.
+"""
+import mujoco.mjx.third_party.mujoco_warp as mjw
+import numpy as np
+import warp as wp
+
+from .warp_backend import CONTACTS_PER_WORLD, constraint_budget
+
+
+@wp.kernel
+def set_ctrl(u: wp.array3d(dtype=float), t: wp.array(dtype=int), ctrl: wp.array2d(dtype=float)):
+    """ctrl[w] = u[w, t]: this step's controls, the step index read on the device (so a graph can replay it)."""
+    w, j = wp.tid()
+    ctrl[w, j] = u[w, t[0], j]
+
+
+@wp.kernel
+def tick(t: wp.array(dtype=int)):
+    t[0] = t[0] + 1
+
+
+def raw_warp(scene, ctrl):
+    """``run()``: one batch of raw MuJoCo Warp with the given controls ``[B, N, nu]`` (``mujoco_warp.step``
+    on the plain scene model: no sensors, nothing of ours; on a GPU one captured CUDA graph per step,
+    replayed), from the scene's start state. The ceiling of the ``warp`` backend, as raw
+    ``mujoco.rollout`` is of ``native``. The first run (compile, capture) happens here."""
+    m = scene.model
+    B, N, nu = ctrl.shape
+    mw = mjw.put_model(m)
+    mw.opt.warn_overflow = 0
+    d = mjw.make_data(m, nworld=B, naconmax=CONTACTS_PER_WORLD * B, njmax=constraint_budget(m))
+    q0 = wp.array(np.tile(scene.initial_qpos(), (B, 1)).astype(np.float32))
+    u = wp.array(np.asarray(ctrl, np.float32))
+    t = wp.zeros(1, dtype=int)
+
+    def one():
+        wp.launch(set_ctrl, dim=(B, nu), inputs=[u, t], outputs=[d.ctrl])
+        mjw.step(mw, d)
+        wp.launch(tick, dim=1, inputs=[t])
+    one()  # compiles the kernels
+    graph = None
+    if wp.get_device().is_cuda:
+        with wp.ScopedCapture() as cap:
+            one()
+        graph = cap.graph
+
+    def run():
+        mjw.reset_data(mw, d)
+        wp.copy(d.qpos, q0)
+        t.zero_()
+        for _ in range(N):
+            wp.capture_launch(graph) if graph is not None else one()
+        wp.synchronize()
+    run()
+    run.data = d  # the batch's final state, for checks
+    return run
