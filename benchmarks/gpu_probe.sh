@@ -12,6 +12,7 @@
 #       warp  MuJoCo Warp: the 10-seed search for each pair in $WSOLVERS (first: it compiles the
 #             CUDA kernels), then physics at $WBATCHES with raw MuJoCo Warp alongside
 #       wphys only the warp physics part
+#       setup only the installs (and keeping .wpa's part for the next call)
 # Each part has its own timeout (env *_TIMEOUT) so that a call ends inside the device's 600 s.
 set -u
 OUT=${OUT:-gpu_out}; mkdir -p "$OUT"
@@ -48,7 +49,9 @@ case "${1:-mjx}" in
   wphys)
     wphys
     ;;
+  setup)
+    ;;
   *)
-    echo "unknown mode $1 (mjx, warp, wphys)"; exit 2
+    echo "unknown mode $1 (mjx, warp, wphys, setup)"; exit 2
     ;;
 esac
