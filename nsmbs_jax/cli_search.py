@@ -43,6 +43,8 @@ def _run_config(args):
     over = dict(robot=args.robot, object=args.object, algo=args.algo, seeds=args.seeds, seed=args.seed,
                 generations=args.generations, backend=args.backend, threads=args.threads,
                 checkpoint_every=args.checkpoint_every)
+    if args.solver:
+        over.update(iterations=args.solver[0], ls_iterations=args.solver[1])
     if args.vary:
         over["vary"] = _parse_vary(args.vary)
     if args.config:
@@ -162,6 +164,8 @@ def add_commands(sub):
     s.add_argument("--lam", type=int)
     s.add_argument("--k", type=int)
     s.add_argument("--checkpoint-every", type=int, dest="checkpoint_every")
+    s.add_argument("--solver", nargs=2, type=int, metavar=("ITER", "LS"),
+                   help="constraint solver / line-search iteration caps (default 20 10; 6 6 is faster on a GPU and kept every fixture grasp)")
     s.add_argument("--vary", action="append", metavar="NAME=V1,V2",
                    help="sweep a per-run rate (sigma, p_gene, p_crossover, k) in the same program; repeatable (grid)")
     s.add_argument("--config", help="TOML or JSON file with RunConfig fields (command-line values win)")

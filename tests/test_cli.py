@@ -131,6 +131,17 @@ def test_vary_flag_builds_the_grid():
     assert RunConfig.from_dict(cfg.to_dict()) == cfg
 
 
+def test_solver_flag_sets_the_caps():
+    import argparse
+
+    from nsmbs_jax.cli_search import _run_config, add_commands
+    p = argparse.ArgumentParser()
+    add_commands(p.add_subparsers())
+    cfg = _run_config(p.parse_args(["run", "--robot", "baxter", "--object", "mug", "--solver", "6", "6"]))
+    assert (cfg.iterations, cfg.ls_iterations, cfg.robot) == (6, 6, "baxter")
+    assert _run_config(p.parse_args(["run"])).iterations == 20
+
+
 def test_readme_commands_match_ci():
     readme = open(os.path.join(ROOT, "README.md")).read()
     ci = open(os.path.join(ROOT, ".ci", "run")).read()

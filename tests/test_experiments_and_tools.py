@@ -67,3 +67,12 @@ def test_replay_png_strip(run_with_repertoire, tmp_path):
     im = np.asarray(Image.open(out))
     assert im.shape[0] == 480 and im.shape[1] == 640 * 8 and im.std() > 5
     assert main(["replay", str(run_with_repertoire), "--index", "5", "-o", out]) == 2
+
+
+def test_replay_and_export_use_the_runs_solver_caps():
+    """A run made with other solver caps is replayed and exported with them, and a config.json from
+    before the caps were stored with the reference 20/10."""
+    from nsmbs_jax.report.replay import _scene_options
+    from nsmbs_jax.scenes import SceneOptions
+    assert _scene_options({"iterations": 6, "ls_iterations": 6}) == SceneOptions(iterations=6, ls_iterations=6)
+    assert _scene_options({"robot": "baxter"}) == SceneOptions()

@@ -134,7 +134,8 @@ def test_mjx_resume_is_exact(tmp_path):
 
 def test_bad_configs_write_nothing(tmp_path, reference):
     d = str(tmp_path / "new")
-    for bad in (dict(robot="r2d2"), dict(algo="bogus"), dict(backend="tpu9"), dict(seeds=0), dict(generations=-1)):
+    for bad in (dict(robot="r2d2"), dict(algo="bogus"), dict(backend="tpu9"), dict(seeds=0), dict(generations=-1),
+                dict(iterations=0), dict(ls_iterations=-2)):
         with pytest.raises(InputError):
             run(small(**bad), d, progress=False)
     with pytest.raises(InputError):
@@ -212,3 +213,28 @@ def test_run_of_a_declared_ungraspable_pair_says_so(tmp_path, capsys, monkeypatc
     monkeypatch.setitem(ROBOTS, "kuka_iiwa14", dataclasses.replace(spec, cannot_grasp={"gamepad": "a test says so"}))
     run(small(seeds=1, generations=1), str(tmp_path / "run"), progress=False)
     assert "kuka_iiwa14 is declared unable to grasp the gamepad" in capsys.readouterr().err
+
+
+def test_solver_caps_reach_the_scene_and_the_run_directory(tmp_path, monkeypatch):
+    """``iterations`` / ``ls_iterations`` build the run's scene, are stored in config.json (so a
+    resume keeps them), and a config.json written before they existed loads with the reference 20/10."""
+    import nsmbs_jax.evaluate as evaluate
+    seen = []
+    real = evaluate.make_evaluator
+
+    def spy(*a, **kw):
+        ev = real(*a, **kw)
+        seen.append((int(ev.scene.model.opt.iterations), int(ev.scene.model.opt.ls_iterations)))
+        return ev
+    monkeypatch.setattr(evaluate, "make_evaluator", spy)
+    d = str(tmp_path / "run")
+    run(small(generations=1, iterations=6, ls_iterations=6), d, progress=False)
+    assert seen == [(6, 6)]
+    with open(os.path.join(d, "config.json")) as fh:
+        stored = json.load(fh)
+    assert (stored["iterations"], stored["ls_iterations"]) == (6, 6)
+    assert RunConfig.from_dict(stored).scene_options().iterations == 6
+    old = {k: v for k, v in stored.items() if k not in ("iterations", "ls_iterations")}
+    assert RunConfig.from_dict(old).scene_options() == RunConfig().scene_options()
+    with pytest.raises(InputError, match="got 0 and 10"):
+        RunConfig(iterations=0)

@@ -17,6 +17,12 @@ def _run_config(run_dir):
         raise InputError(f"{run_dir} is not a run directory (no config.json)") from None
 
 
+def _scene_options(cfg):
+    """The run's physics options (solver caps; runs written before they were stored: the reference)."""
+    from ..scenes import SceneOptions
+    return SceneOptions(iterations=cfg.get("iterations", 20), ls_iterations=cfg.get("ls_iterations", 10))
+
+
 def _repertoire(run_dir):
     from ..runs.repertoire import load_repertoire
     rep = load_repertoire(os.path.join(run_dir, "repertoire.npz"))
@@ -25,14 +31,16 @@ def _repertoire(run_dir):
     return rep
 
 
-def replay_frames(robot, obj, genome, fps=25, width=640, height=480, interpolation="cubic"):
-    """Frames [F, H, W, 3] of one episode (T plus the hold second) of ``genome`` (native physics)."""
+def replay_frames(robot, obj, genome, fps=25, width=640, height=480, interpolation="cubic", options=None):
+    """Frames [F, H, W, 3] of one episode (T plus the hold second) of ``genome`` (native physics;
+    ``options``: the scene's ``SceneOptions``, default the reference)."""
     import jax.numpy as jnp
     import mujoco
 
     from ..evaluate import make_evaluator
     from .render import FrameRenderer
-    ev = make_evaluator(robot, obj, "native", threads=1, interpolation=interpolation)
+    from ..scenes import SceneOptions
+    ev = make_evaluator(robot, obj, "native", threads=1, interpolation=interpolation, options=options or SceneOptions())
     g = ev.check(np.asarray(genome)[None])
     ctrl, _ = ev._controls(jnp.asarray(g))
     ctrl = np.asarray(ctrl)[0]
@@ -59,6 +67,7 @@ def replay(output, *, run_dir=None, index=None, genome_file=None, robot=None, ob
         if index is None or not 0 <= index < n:
             raise InputError(f"--index must be in [0, {n - 1}] for {run_dir}")
         genome, robot, obj, interp = rep["genome"][index], cfg["robot"], cfg["object"], cfg.get("interpolation", "cubic")
+        options = _scene_options(cfg)
     else:
         if not (genome_file and robot and obj):
             raise InputError("give a run directory with --index, or --genome G.npy with --robot and --object")
@@ -67,8 +76,8 @@ def replay(output, *, run_dir=None, index=None, genome_file=None, robot=None, ob
         except Exception as exc:
             raise InputError(f"cannot read {genome_file}: {str(exc).splitlines()[0]}") from None
         genome = genome[index or 0] if genome.ndim == 2 else genome
-        interp = "cubic"
-    frames = replay_frames(robot, obj, genome, fps=fps, interpolation=interp)
+        interp, options = "cubic", None
+    frames = replay_frames(robot, obj, genome, fps=fps, interpolation=interp, options=options)
     save_frames(frames, output, fps=fps)
     return output
 
@@ -82,7 +91,8 @@ def export(run_dir, output, stride=10, chunk=64):
         raise InputError(f"--stride must be >= 1, got {stride}")
     cfg = _run_config(run_dir)
     rep = _repertoire(run_dir)
-    ev = make_evaluator(cfg["robot"], cfg["object"], "native", threads=cfg.get("threads"), interpolation=cfg.get("interpolation", "cubic"))
+    ev = make_evaluator(cfg["robot"], cfg["object"], "native", threads=cfg.get("threads"), interpolation=cfg.get("interpolation", "cubic"),
+                        options=_scene_options(cfg))
     s = ev.scene
     G = rep["genome"].astype(np.float64)
     tq, pos, quat, obj = [], [], [], []

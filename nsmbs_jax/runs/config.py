@@ -18,6 +18,10 @@ class RunConfig:
     ``vary`` sweeps per-run search rates inside the same program: ``{"sigma": [0.01, 0.05],
     "k": [5, 15]}`` makes the runs axis every combination (grid, in key order) x ``seeds``; each
     variant uses the same seeds (common random numbers). Names: ``nsmbs_jax.search.hyper.VARIABLE``.
+
+    ``iterations`` / ``ls_iterations`` cap the constraint solver and its line search (the scene's
+    ``SceneOptions``). The reference is 20/10. On a GPU fewer iterations make a step cheaper; 6/6
+    keeps all 14 fixture grasps, while 2/4 loses 9 (``benchmarks/solver_fidelity.py``).
     """
 
     robot: str = "kuka_iiwa14"
@@ -29,6 +33,8 @@ class RunConfig:
     backend: str | None = None  # None: mjx with an accelerator, native without
     threads: int | None = None
     interpolation: str = "cubic"
+    iterations: int = 20
+    ls_iterations: int = 10
     checkpoint_every: int = 10
     search: SearchConfig = field(default_factory=SearchConfig)
     vary: dict = field(default_factory=dict)
@@ -49,6 +55,7 @@ class RunConfig:
             raise InputError(f"unknown backend '{self.backend}' (known: {', '.join(BACKENDS)})")
         if self.threads is not None and self.threads < 1:
             raise InputError(f"threads must be >= 1, got {self.threads}")
+        self.scene_options()  # validates the solver caps
         if self.interpolation not in INTERPOLATIONS:
             raise InputError(f"unknown interpolation '{self.interpolation}' (known: {', '.join(INTERPOLATIONS)})")
         if self.search.algo != self.algo:
@@ -76,6 +83,11 @@ class RunConfig:
         import itertools
         names = list(self.vary)
         return [dict(zip(names, vals)) for vals in itertools.product(*(self.vary[n] for n in names))]
+
+    def scene_options(self):
+        """The physics options of the run's scene."""
+        from ..scenes import SceneOptions
+        return SceneOptions(iterations=self.iterations, ls_iterations=self.ls_iterations)
 
     def search_config(self) -> SearchConfig:
         """The static search configuration: ``k`` widened to the largest per-run ``k``."""

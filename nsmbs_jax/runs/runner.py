@@ -125,7 +125,8 @@ def run(config: RunConfig, out_dir: str, *, resume: bool = False, overwrite: boo
                 raise InputError(f"generations must be >= 0, got {generations}")
             config = dataclasses.replace(config, generations=generations)
     backend = config.backend or default_backend()
-    ev = make_evaluator(config.robot, config.object, backend, threads=config.threads, interpolation=config.interpolation)
+    ev = make_evaluator(config.robot, config.object, backend, threads=config.threads, interpolation=config.interpolation,
+                        options=config.scene_options())
     devs = jax.devices() if backend == "mjx" else []  # warp: one device (its FFI calls are not sharded here)
     R = config.runs
     scfg = config.search_config()

@@ -42,7 +42,7 @@ class SceneOptions:
         if not (0 < self.timestep <= 0.05):
             raise InputError(f"timestep must be in (0, 0.05] s, got {self.timestep}")
         if self.iterations < 1 or self.ls_iterations < 1:
-            raise InputError("solver iterations must be >= 1")
+            raise InputError(f"solver iterations must be >= 1, got {self.iterations} and {self.ls_iterations} (line search)")
 
 
 @dataclass(frozen=True, eq=False)
