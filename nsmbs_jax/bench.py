@@ -84,10 +84,9 @@ def _options(iterations=None, ls_iterations=None, timestep=None):
     return SceneOptions(**kw)
 
 
-def bench_mjx(scene_key, batch, repeats, iterations=None, ls_iterations=None, timestep=None, backend="mjx",
-              raw_ceiling=True):
+def bench_mjx(scene_key, batch, repeats, iterations=None, ls_iterations=None, timestep=None, backend="mjx"):
     """Evaluations and physics steps per second of a jittable backend (``mjx`` or ``warp``) at one batch
-    size; for ``warp`` also raw MuJoCo Warp with the same controls (:func:`raw_warp`), interleaved,
+    size; for ``warp`` also raw MuJoCo Warp with the same controls (``rollout.warp_raw``), interleaved,
     and the ratio."""
     import jax
     import jax.numpy as jnp
@@ -101,12 +100,12 @@ def bench_mjx(scene_key, batch, repeats, iterations=None, ls_iterations=None, ti
     t = time.perf_counter()
     jax.block_until_ready(f(g))
     comp = time.perf_counter() - t
-    ours = [lambda: jax.block_until_ready(f(g))]
-    if backend == "warp" and raw_ceiling:
-        ctrl, _ = ev._controls(g)
+    timers = [lambda: jax.block_until_ready(f(g))]
+    if backend == "warp":
         from nsmbs_jax.rollout.warp_raw import raw_warp
-        ours.append(raw_warp(ev.scene, np.asarray(ctrl)))
-    times = alternating(ours, repeats)
+        ctrl, _ = ev._controls(g)
+        timers.append(raw_warp(ev.scene, np.asarray(ctrl)))
+    times = alternating(timers, repeats)
     tm = statistics.median(times[0])
     N = ev.scene.n_steps + ev.scene.n_hold
     raw = ratio = None

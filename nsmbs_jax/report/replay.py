@@ -19,8 +19,8 @@ def _run_config(run_dir):
 
 def _scene_options(cfg):
     """The run's physics options (solver caps; runs written before they were stored: the reference)."""
-    from ..scenes import SceneOptions
-    return SceneOptions(iterations=cfg.get("iterations", 20), ls_iterations=cfg.get("ls_iterations", 10))
+    from ..runs import RunConfig
+    return RunConfig.from_dict(cfg).scene_options()
 
 
 def _repertoire(run_dir):

@@ -34,15 +34,10 @@ from .record import Record
 CONTACTS_PER_WORLD = 48
 
 
-def _overflow_types():
-    from mujoco.mjx.third_party.mujoco_warp._src.types import OverflowType
-    return OverflowType
-
-
 def not_an_overflow() -> int:
     """MuJoCo Warp's overflow bits that are not overflows: the constraint solver or its line search
     stopped at its iteration cap (the result is the solver's best so far, as in MuJoCo's C solver)."""
-    t = _overflow_types()
+    from mujoco.mjx.third_party.mujoco_warp._src.types import OverflowType as t
     return int(t.ITERATIONS | t.LS_ITERATIONS)
 
 
