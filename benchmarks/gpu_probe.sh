@@ -12,6 +12,9 @@
 #       warp  MuJoCo Warp: the 10-seed search for each pair in $WSOLVERS (first: it compiles the
 #             CUDA kernels), then physics at $WBATCHES with raw MuJoCo Warp alongside
 #       wphys only the warp physics part
+#       wgraph the warp physics at $WBATCHES (default 512) once per MJX graph mode in $WGRAPHS
+#             (NSMBS_WARP_GRAPH; "default" is MJX's WARP mode), each row with warp_graphs_max, the most
+#             CUDA graphs one FFI call cached (32, the cache's limit, means it kept recapturing)
 #       setup only the installs (and keeping .wpa's part for the next call)
 # Each part has its own timeout (env *_TIMEOUT) so that a call ends inside the device's 600 s.
 set -u
@@ -25,6 +28,11 @@ if [ -d .wpb ] && [ ! -d /tmp/site/warp ]; then
   cat /tmp/wp/part00 .wpb/part01 | xz -d | tar -x -C /tmp/site || echo "warp-lang: a part is missing (was the machine given back between the calls?)"
 fi
 export PYTHONPATH=/tmp/site:$PWD
+# MuJoCo Warp's compiled CUDA kernels: kept in $OUT/warp_kernels.tar.xz after a warp mode, and
+# restored from .wpk/ (carry it in the second call) to skip the first compile on a fresh machine
+export WARP_CACHE_PATH=/tmp/wpcache
+if [ -f .wpk/warp_kernels.tar.xz ] && [ ! -d /tmp/wpcache ]; then mkdir -p /tmp/wpcache && tar -xJf .wpk/warp_kernels.tar.xz -C /tmp/wpcache; fi
+keep_kernels() { [ -d /tmp/wpcache ] && tar -cf - -C /tmp/wpcache . | xz -6 -T4 > "$OUT/warp_kernels.tar.xz"; ls -la "$OUT/warp_kernels.tar.xz" 2>/dev/null; }
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee -a "$OUT/gpu.txt"
 python3 -c "import jax, mujoco; print('jax', jax.__version__, 'mujoco', mujoco.__version__, jax.devices())" | tee -a "$OUT/gpu.txt"
 solver_args() { local a=($1) r="" i; for ((i = 0; i < ${#a[@]}; i += 2)); do r="$r --solver ${a[i]} ${a[i+1]}"; done; echo "$r"; }
@@ -45,9 +53,19 @@ case "${1:-mjx}" in
     timeout ${WSEARCH_TIMEOUT:-300} $B --backends warp --batches --search 10 --search-seeds 10 $(solver_args "${WSOLVERS:-20 10 6 6}") \
       --json "$OUT/warp_search.json" 2>&1 | quiet 6
     wphys
+    keep_kernels
     ;;
   wphys)
     wphys
+    ;;
+  wgraph)
+    for g in ${WGRAPHS:-WARP_STAGED WARP_STAGED_EX default}; do
+      if [ "$g" = default ]; then unset NSMBS_WARP_GRAPH; else export NSMBS_WARP_GRAPH=$g; fi
+      timeout ${WGRAPH_TIMEOUT:-240} $B --backends warp --batches ${WBATCHES:-512} --solver 20 10 \
+        --json "$OUT/warp_graph_$g.json" 2>&1 | quiet 3
+    done
+    unset NSMBS_WARP_GRAPH
+    keep_kernels
     ;;
   setup)
     ;;

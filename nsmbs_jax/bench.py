@@ -111,9 +111,13 @@ def bench_mjx(scene_key, batch, repeats, iterations=None, ls_iterations=None, ti
     raw = ratio = None
     if len(times) > 1:
         raw, ratio = batch * N / statistics.median(times[1]), pair_ratio(times[1], times[0])
-    return {"scene": scene_key, "backend": backend, "batch": batch, "threads": None, "device": _device(), "steps": N,
-            "solver": f"{opts.iterations}/{opts.ls_iterations}", "timestep": opts.timestep, "evals_per_s": batch / tm, "steps_per_s": batch * N / tm,
-            "raw_steps_per_s": raw, "ratio_to_raw": ratio, "compile_s": comp - tm}
+    row = {"scene": scene_key, "backend": backend, "batch": batch, "threads": None, "device": _device(), "steps": N,
+           "solver": f"{opts.iterations}/{opts.ls_iterations}", "timestep": opts.timestep, "evals_per_s": batch / tm, "steps_per_s": batch * N / tm,
+           "raw_steps_per_s": raw, "ratio_to_raw": ratio, "compile_s": comp - tm}
+    if backend == "warp":  # how MJX replayed the kernels, and the most graphs one FFI call cached (32: recapturing)
+        from nsmbs_jax.rollout.warp_backend import graph_cache_sizes, graph_mode
+        row.update(warp_graph=getattr(graph_mode(), "name", "default"), warp_graphs_max=max(graph_cache_sizes(), default=None))
+    return row
 
 
 def bench_search(scene_key, backend, generations, seeds, threads=None, iterations=None, ls_iterations=None,

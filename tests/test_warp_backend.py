@@ -117,3 +117,29 @@ def test_raw_warp_ceiling_runs_the_same_episodes():
     state, _ = mj_rollout.rollout(m, mujoco.MjData(m), init, ctrl)
     qpos_c = state[:, -1, 1:1 + m.nq]  # full-physics state: time, then qpos
     np.testing.assert_allclose(run.data.qpos.numpy(), qpos_c, atol=1e-3)
+
+
+def test_graph_mode_from_the_environment(monkeypatch):
+    """NSMBS_WARP_GRAPH picks MJX's CUDA graph mode on a GPU, is ignored on the CPU (MJX's CPU mode),
+    and a name that is not a mode is a one-line error naming it."""
+    import warp
+
+    from nsmbs_jax.errors import InputError
+    monkeypatch.delenv("NSMBS_WARP_GRAPH", raising=False)
+    assert warp_backend.graph_mode() is None
+    monkeypatch.setenv("NSMBS_WARP_GRAPH", "warp_staged")
+    assert warp_backend.graph_mode() is None  # this process runs on the CPU
+    monkeypatch.setattr(jax, "default_backend", lambda: "gpu")
+    assert warp_backend.graph_mode() == warp.JaxCallableGraphMode.WARP_STAGED
+    monkeypatch.setenv("NSMBS_WARP_GRAPH", "STAGGERED")
+    with pytest.raises(InputError, match="NSMBS_WARP_GRAPH=STAGGERED is not a graph mode"):
+        warp_backend.graph_mode()
+
+
+def test_graph_cache_sizes_reads_mjx_registry():
+    """The benchmark's recapture diagnostic finds MJX's FFI calls (so it is not silently empty) and, on
+    the CPU, no captured graphs."""
+    ev = evaluator("kuka_iiwa14", "cube", "warp")
+    ev(fixture_genomes("kuka_iiwa14/cube"))
+    sizes = warp_backend.graph_cache_sizes()
+    assert sizes and all(s == 0 for s in sizes)

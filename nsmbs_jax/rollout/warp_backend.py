@@ -58,13 +58,44 @@ def available() -> str | None:
     return None
 
 
+def graph_mode():
+    """How MJX replays MuJoCo Warp's kernels on a GPU: ``None`` (MJX's default, ``WARP``: one CUDA graph
+    per FFI call, cached by its buffers' addresses) or the ``warp.JaxCallableGraphMode`` named by
+    ``NSMBS_WARP_GRAPH`` (``WARP_STAGED`` / ``WARP_STAGED_EX`` capture against staging buffers, so a
+    buffer that moves from step to step does not force a new capture; ``NONE`` launches each kernel).
+    Ignored on the CPU, which runs MJX's CPU mode."""
+    name = os.environ.get("NSMBS_WARP_GRAPH")
+    if not name or jax.default_backend() == "cpu":
+        return None
+    import warp
+    try:
+        return getattr(warp.JaxCallableGraphMode, name.upper())
+    except AttributeError:
+        from ..errors import InputError
+        names = ", ".join(x.name for x in warp.JaxCallableGraphMode)
+        raise InputError(f"NSMBS_WARP_GRAPH={name} is not a graph mode (one of {names})") from None
+
+
+def graph_cache_sizes() -> list[int]:
+    """CUDA graphs cached by each of MJX's MuJoCo Warp FFI calls made so far in this process (all 0 on
+    the CPU). In the ``WARP`` graph mode a call keeps at most 32, keyed by its buffers' addresses, so a
+    call at that limit has been capturing a new graph instead of replaying one: a diagnostic for
+    ``nsmbs bench``, read from MJX's private registry (``[]`` where that is not there)."""
+    try:
+        from mujoco.mjx.warp import ffi
+        return [int(getattr(c, "graph_cache_size", 0)) for c in ffi._JAX_CALLABLE_VARIADIC_TUPLE_REGISTRY.values()]
+    except Exception:
+        return []
+
+
 def put_model(m):
     """MJX Warp model of an ``MjModel``, with MuJoCo Warp's in-kernel overflow prints off (unless
     ``NSMBS_WARP_VERBOSE``): a printf per world and step ("linesearch iterations limit reached")
-    floods the log and costs GPU time, while the overflow bits themselves are still set and read."""
+    floods the log and costs GPU time, while the overflow bits themselves are still set and read.
+    The graph mode is :func:`graph_mode`'s."""
     from mujoco import mjx
     with jax.ensure_compile_time_eval():
-        mx = mjx.put_model(m, impl="warp")
+        mx = mjx.put_model(m, impl="warp", graph_mode=graph_mode())
     if not os.environ.get("NSMBS_WARP_VERBOSE"):
         mx = mx.replace(opt=mx.opt.replace(_impl=mx.opt._impl.replace(warn_overflow=0)))
     return mx
