@@ -101,7 +101,10 @@ class Evaluator:
         pad = (-B) % c
         gp = np.concatenate([g, np.repeat(g[:1], pad, axis=0)]) if pad else g
         out = self._jit_pure(jnp.asarray(gp, jnp.float32))
-        return jax.tree.map(lambda x: x[:B], out)
+        # Synchronous, like the native path: jaxlib 0.10's CPU client hangs for good when a process
+        # exits while a dispatched rollout is still running, which an unread result would allow.
+        # (Inside a search the evaluation is ``pure`` under the search's own jit, not this call.)
+        return jax.block_until_ready(jax.tree.map(lambda x: x[:B], out))
 
 
 def make_evaluator(robot: str, obj: str, backend: str | None = None, *, threads: int | None = None,

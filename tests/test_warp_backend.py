@@ -2,6 +2,10 @@
 the native backend's outcomes on the grasp fixtures, share its sensor parser, and flag overflows.
 
 Warp's CPU kernels are slow (about 100 steps/s here), so only a few whole episodes run."""
+import os
+import subprocess
+import sys
+
 import jax
 import jax.numpy as jnp
 import numpy as np
@@ -140,6 +144,23 @@ def test_graph_cache_sizes_reads_mjx_registry():
     """The benchmark's recapture diagnostic finds MJX's FFI calls (so it is not silently empty) and, on
     the CPU, no captured graphs."""
     ev = evaluator("kuka_iiwa14", "cube", "warp")
-    ev(fixture_genomes("kuka_iiwa14/cube"))
+    assert bool(ev(fixture_genomes("kuka_iiwa14/cube")).success[0])
     sizes = warp_backend.graph_cache_sizes()
     assert sizes and all(s == 0 for s in sizes)
+
+
+CHILD = ("import sys; sys.path.insert(0, 'tests'); import helpers; "
+         "helpers.evaluator('kuka_iiwa14', 'cube', 'warp')(helpers.fixture_genomes('kuka_iiwa14/cube'))")
+
+
+@pytest.mark.timeout(600)
+def test_a_script_that_drops_a_result_exits():
+    """An evaluator call returns a computed outcome, so a script that never reads it still exits:
+    jaxlib 0.10's CPU client deadlocks at exit while a dispatched rollout is running (this hung a CI
+    run after its last test passed)."""
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    try:
+        r = subprocess.run([sys.executable, "-c", CHILD], cwd=root, capture_output=True, text=True, timeout=400)
+    except subprocess.TimeoutExpired:
+        pytest.fail("the script did not exit within 400 s after its evaluation")
+    assert r.returncode == 0, r.stderr[-2000:]
