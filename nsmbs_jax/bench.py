@@ -84,10 +84,12 @@ def _options(iterations=None, ls_iterations=None, timestep=None):
     return SceneOptions(**kw)
 
 
-def bench_mjx(scene_key, batch, repeats, iterations=None, ls_iterations=None, timestep=None, backend="mjx"):
+def bench_mjx(scene_key, batch, repeats, iterations=None, ls_iterations=None, timestep=None, backend="mjx",
+              steps=None):
     """Evaluations and physics steps per second of a jittable backend (``mjx`` or ``warp``) at one batch
     size; for ``warp`` also raw MuJoCo Warp with the same controls (``rollout.warp_raw``), interleaved,
-    and the ratio."""
+    and the ratio. ``steps`` cuts the episodes and then times the rollout alone (as the native bench
+    does), since the outcome needs whole episodes."""
     import jax
     import jax.numpy as jnp
 
@@ -96,18 +98,22 @@ def bench_mjx(scene_key, batch, repeats, iterations=None, ls_iterations=None, ti
     opts = _options(iterations, ls_iterations, timestep)
     ev = make_evaluator(r, o, backend, options=opts, chunk=batch)
     g = jnp.asarray(np.random.default_rng(0).uniform(-1, 1, (batch, ev.genome_size)), jnp.float32)
-    f = jax.jit(ev.pure)
+    ctrl, _ = ev._controls(g)
+    if steps:
+        ctrl = ctrl[:, :steps]
+        f, x = jax.jit(ev._rollout), ctrl
+    else:
+        f, x = jax.jit(ev.pure), g
     t = time.perf_counter()
-    jax.block_until_ready(f(g))
+    jax.block_until_ready(f(x))
     comp = time.perf_counter() - t
-    timers = [lambda: jax.block_until_ready(f(g))]
+    timers = [lambda: jax.block_until_ready(f(x))]
     if backend == "warp":
         from nsmbs_jax.rollout.warp_raw import raw_warp
-        ctrl, _ = ev._controls(g)
         timers.append(raw_warp(ev.scene, np.asarray(ctrl)))
     times = alternating(timers, repeats)
     tm = statistics.median(times[0])
-    N = ev.scene.n_steps + ev.scene.n_hold
+    N = ctrl.shape[1]
     raw = ratio = None
     if len(times) > 1:
         raw, ratio = batch * N / statistics.median(times[1]), pair_ratio(times[1], times[0])
@@ -219,7 +225,7 @@ def main(argv=None):
                         add(bench_native(sc, b, th, a.repeats, a.steps))
                 else:
                     for it in solvers:
-                        add(bench_mjx(sc, b, a.repeats, *it, timestep=a.timestep, backend=be))
+                        add(bench_mjx(sc, b, a.repeats, *it, timestep=a.timestep, backend=be, steps=a.steps))
             if a.search:
                 for it in (solvers if be in JITTABLE else [(None, None)]):
                     add(bench_search(sc, be, a.search, a.search_seeds, threads=max(a.threads), iterations=it[0],

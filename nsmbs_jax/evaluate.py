@@ -52,6 +52,7 @@ class Evaluator:
                 from .rollout.mjx_backend import make_rollout
                 self._rollout = jax.vmap(make_rollout(s))
             self._jit_pure = jax.jit(self.pure)
+            self._jit_rollout = jax.jit(self._rollout)
 
     @property
     def genome_size(self) -> int:
@@ -75,27 +76,47 @@ class Evaluator:
         c = min(self.chunk, B)
         if B % c:
             raise ValueError(f"batch {B} is not a multiple of the chunk {c}")
-        ctrl, tg = batch_controls(genomes.astype(jnp.float32), self.policy)
-        ctrl = ctrl.reshape((B // c, c) + ctrl.shape[1:])
-        rec = jax.lax.map(self._rollout, ctrl)
-        rec = jax.tree.map(lambda x: x.reshape((B,) + x.shape[2:]), rec)
         s = self.scene
-        return batch_outcome(rec, tg, s.n_steps, s.options.timestep, s.obj.has_parts)
+
+        def one_chunk(gk):  # controls, physics and outcome of c genomes: one program whatever B is
+            ctrl, tg = batch_controls(gk, self.policy)
+            return batch_outcome(self._rollout(ctrl), tg, s.n_steps, s.options.timestep, s.obj.has_parts)
+        out = jax.lax.map(one_chunk, genomes.astype(jnp.float32).reshape((B // c, c) + genomes.shape[1:]))
+        return jax.tree.map(lambda x: x.reshape((B,) + x.shape[2:]), out)
+
+    def _in_chunks(self, f, *args, c=None):
+        """``f`` (jitted, batch-first) applied to slices of ``c`` (default ``chunk``) rows of ``args``
+        (the last one padded), results joined: each genome goes through one compiled program of one
+        shape whatever batch it came in, so its result does not depend on the batch (a jitted function
+        of a whole batch may round differently at another batch size, as jaxlib 0.11's CPU compiler does)."""
+        B = jax.tree.leaves(args)[0].shape[0]
+        c = c or self.chunk
+        pad = (-B) % c
+        args = jax.tree.map(lambda x: np.concatenate([x, np.repeat(x[:1], pad, 0)]) if pad else x, args)
+        parts = [f(*jax.tree.map(lambda x: x[i:i + c], args)) for i in range(0, B + pad, c)]
+        return jax.tree.map(lambda *p: jnp.concatenate(p)[:B], *parts)
+
+    def controls(self, genomes) -> tuple[jnp.ndarray, jnp.ndarray]:
+        """Per-step controls ``[B, N, nu]`` and ``t_grasp`` ``[B]`` of a batch of (checked) genomes, the
+        same bits for a genome whatever batch it is in (replays and exports match the search)."""
+        return self._in_chunks(self._controls, np.asarray(genomes, np.float32))
 
     def records(self, genomes) -> tuple[Record, np.ndarray]:
         """Per-step records and t_grasp for a batch (for tests, replay and export)."""
         g = self.check(genomes)
-        ctrl, tg = self._controls(jnp.asarray(g))
+        ctrl, tg = self.controls(g)
         if self.backend == "native":
             return self._native.run(np.asarray(ctrl)), np.asarray(tg)
-        return jax.tree.map(np.asarray, jax.jit(self._rollout)(ctrl)), np.asarray(tg)
+        # the chunks ``__call__`` runs (physics is costly: a small batch is not padded to ``chunk``)
+        rec = self._in_chunks(self._jit_rollout, ctrl, c=min(self.chunk, ctrl.shape[0]))
+        return jax.tree.map(np.asarray, rec), np.asarray(tg)
 
     def __call__(self, genomes) -> Outcome:
         g = self.check(genomes)
         if self.backend == "native":
-            ctrl, tg = self._controls(jnp.asarray(g))
+            ctrl, tg = self.controls(g)
             rec = self._native.run(np.asarray(ctrl))
-            return self._outcome(jax.tree.map(jnp.asarray, rec), tg)
+            return self._in_chunks(self._outcome, rec, np.asarray(tg))
         B = g.shape[0]
         c = min(self.chunk, B)
         pad = (-B) % c
@@ -115,6 +136,8 @@ def make_evaluator(robot: str, obj: str, backend: str | None = None, *, threads:
         raise InputError(f"unknown backend '{backend}' (known: {', '.join(BACKENDS)})")
     if threads is not None and threads < 1:
         raise InputError(f"threads must be >= 1, got {threads}")
+    if chunk < 1:
+        raise InputError(f"chunk must be >= 1, got {chunk}")
     if backend == "warp":
         from .rollout.warp_backend import available
         why = available()

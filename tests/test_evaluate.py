@@ -28,12 +28,20 @@ def test_fixture_native(key):
 @pytest.mark.timeout(600)
 @pytest.mark.parametrize("key", FIX)
 def test_fixture_mjx_agrees_with_native(key):
+    """MJX gives native's outcome on the known-good grasp and its near miss: the same success and
+    touch flags, the grasped object's final position within 1 cm. A near miss that knocks the object
+    is chaotic (the tumble differs between float32 MJX and float64 C, and between jax versions), so
+    there only the resting place's neighbourhood, 10 cm, is asked; an untouched one must agree to 1 cm."""
     r, o = key.split("/")
     g = fixture_genomes(key)
     nat = evaluator(r, o, "native")(g)
     mj = evaluator(r, o, "mjx")(g)
     assert np.asarray(mj.success).tolist() == np.asarray(nat.success).tolist() == [True, False]
-    np.testing.assert_allclose(np.asarray(mj.components[:, :3]), np.asarray(nat.components[:, :3]), atol=0.01)
+    assert np.asarray(mj.touched).tolist() == np.asarray(nat.touched).tolist()
+    assert bool(nat.touched[1]) == FIXTURES[key]["near_miss_touches"]
+    b_mj, b_nat = np.asarray(mj.components[:, :3]), np.asarray(nat.components[:, :3])
+    np.testing.assert_allclose(b_mj[0], b_nat[0], atol=0.01)
+    np.testing.assert_allclose(b_mj[1], b_nat[1], atol=0.1 if FIXTURES[key]["near_miss_touches"] else 0.01)
 
 
 @pytest.mark.parametrize("key", sorted(f"{r}/{o}" for r, o in itertools.product(ROBOTS, OBJECTS)))
@@ -58,16 +66,21 @@ def test_mjx_scene_stays_finite_and_at_rest(robot, obj):
 
 
 def test_native_deterministic_across_threads_and_batch():
+    """Records and outcomes are bit-identical at any thread count, order and batch size (controls and
+    outcomes are computed in fixed chunks: jaxlib 0.11's CPU compiler rounds a jitted function of a
+    batch of 1 differently from one of 7, which made a replayed genome's physics drift from the search's)."""
     key = FIX[0]
     r, o = key.split("/")
     rng = np.random.default_rng(0)
     g = np.concatenate([fixture_genomes(key), rng.uniform(-1, 1, (5, fixture_genomes(key).shape[1]))])
-    a = make_evaluator(r, o, "native", threads=1)(g)
-    b = make_evaluator(r, o, "native", threads=2)(g[::-1])
-    c = make_evaluator(r, o, "native", threads=2)(g[:1])
+    ev1, ev2 = make_evaluator(r, o, "native", threads=1), make_evaluator(r, o, "native", threads=2)
+    a, b, c = ev1(g), ev2(g[::-1]), ev2(g[:1])
     for x, y in zip(jax.tree.leaves(a), jax.tree.leaves(b)):
         np.testing.assert_array_equal(np.asarray(x), np.asarray(y)[::-1])
     for x, y in zip(jax.tree.leaves(a), jax.tree.leaves(c)):
+        np.testing.assert_array_equal(np.asarray(x)[:1], np.asarray(y))
+    ra, rc = ev1.records(g)[0], ev2.records(g[:1])[0]
+    for x, y in zip(ra, rc):
         np.testing.assert_array_equal(np.asarray(x)[:1], np.asarray(y))
 
 
@@ -137,6 +150,8 @@ def test_bad_genomes_and_backend():
         make_evaluator("kuka_iiwa14", "cube", "cuda-magic")
     with pytest.raises(InputError, match="unknown robot"):
         make_evaluator("r2d2", "cube", "native")
+    with pytest.raises(InputError, match="chunk must be >= 1, got 0"):
+        make_evaluator("kuka_iiwa14", "cube", "native", chunk=0)
 
 
 def test_warp_backend_without_warp_lang_says_how_to_get_it(monkeypatch):

@@ -25,12 +25,14 @@ def test_quick_experiment(script, n, tmp_path):
 def test_benchmark_runs_tiny(tmp_path):
     from nsmbs_jax.bench import main
     js = tmp_path / "b.json"
-    assert main(["--scenes", "kuka_iiwa14/cube", "--backends", "native", "--batches", "2", "--threads", "1",
+    assert main(["--scenes", "kuka_iiwa14/cube", "--backends", "native", "warp", "--batches", "2", "--threads", "1",
                  "--repeats", "1", "--steps", "20", "--json", str(js)]) == 0
     rows = json.load(open(js))
-    for k in ("scene", "backend", "batch", "threads", "device", "evals_per_s", "steps_per_s", "raw_steps_per_s", "ratio_to_raw", "compile_s"):
-        assert k in rows[0]
-    assert rows[0]["steps_per_s"] > 0 and rows[0]["ratio_to_raw"] > 0
+    assert [r["backend"] for r in rows] == ["native", "warp"]
+    for r in rows:
+        for k in ("scene", "backend", "batch", "threads", "device", "evals_per_s", "steps_per_s", "raw_steps_per_s", "ratio_to_raw", "compile_s"):
+            assert k in r
+        assert r["steps"] == 20 and r["steps_per_s"] > 0 and r["ratio_to_raw"] > 0
 
 
 @pytest.fixture(scope="module")

@@ -34,7 +34,6 @@ def _repertoire(run_dir):
 def replay_frames(robot, obj, genome, fps=25, width=640, height=480, interpolation="cubic", options=None):
     """Frames [F, H, W, 3] of one episode (T plus the hold second) of ``genome`` (native physics;
     ``options``: the scene's ``SceneOptions``, default the reference)."""
-    import jax.numpy as jnp
     import mujoco
 
     from ..evaluate import make_evaluator
@@ -42,7 +41,7 @@ def replay_frames(robot, obj, genome, fps=25, width=640, height=480, interpolati
     from ..scenes import SceneOptions
     ev = make_evaluator(robot, obj, "native", threads=1, interpolation=interpolation, options=options or SceneOptions())
     g = ev.check(np.asarray(genome)[None])
-    ctrl, _ = ev._controls(jnp.asarray(g))
+    ctrl, _ = ev.controls(g)
     ctrl = np.asarray(ctrl)[0]
     m = ev.scene.model
     d = mujoco.MjData(m)
@@ -84,7 +83,6 @@ def replay(output, *, run_dir=None, index=None, genome_file=None, robot=None, ob
 
 def export(run_dir, output, stride=10, chunk=64):
     """Writes every successful trajectory of a run as one ``.npz`` for learning pipelines (schema: README)."""
-    import jax.numpy as jnp
 
     from ..evaluate import make_evaluator
     if stride < 1:
@@ -98,7 +96,7 @@ def export(run_dir, output, stride=10, chunk=64):
     tq, pos, quat, obj = [], [], [], []
     for i in range(0, len(G), chunk):
         g = G[i:i + chunk]
-        ctrl, _ = ev._controls(jnp.asarray(g))
+        ctrl, _ = ev.controls(g)
         rec, _ = ev.records(g)
         tq.append(np.asarray(ctrl)[:, ::stride][:, :, s.arm_act].astype(np.float32))
         pos.append(np.asarray(rec.ee_pos)[:, ::stride].astype(np.float32))
