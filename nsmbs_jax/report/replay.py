@@ -83,7 +83,6 @@ def replay(output, *, run_dir=None, index=None, genome_file=None, robot=None, ob
 
 def export(run_dir, output, stride=10, chunk=64):
     """Writes every successful trajectory of a run as one ``.npz`` for learning pipelines (schema: README)."""
-
     from ..evaluate import make_evaluator
     if stride < 1:
         raise InputError(f"--stride must be >= 1, got {stride}")
