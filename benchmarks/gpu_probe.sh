@@ -12,9 +12,11 @@
 #       warp  MuJoCo Warp: the 10-seed search for each pair in $WSOLVERS (first: it compiles the
 #             CUDA kernels), then physics at $WBATCHES with raw MuJoCo Warp alongside
 #       wphys only the warp physics part
-#       wgraph the warp physics at $WBATCHES (default 512) once per MJX graph mode in $WGRAPHS
-#             (NSMBS_WARP_GRAPH; "default" is MJX's WARP mode), each row with warp_graphs_max, the most
-#             CUDA graphs one FFI call cached (32, the cache's limit, means it kept recapturing)
+#       wgraph the warp rollout ($STEPS steps) at $WBATCHES (default 512) alone, once per MJX graph mode
+#             in $WGRAPHS (NSMBS_WARP_GRAPH; "default" is MJX's WARP mode), each row with warp_graphs_max,
+#             the most CUDA graphs one FFI call cached (32, the cache's limit, means it kept recapturing);
+#             then the default mode with raw MuJoCo Warp interleaved, then the fastest mode at
+#             $WBEST_BATCHES with raw alongside
 #       setup only the installs (and keeping .wpa's part for the next call)
 # Each part has its own timeout (env *_TIMEOUT) so that a call ends inside the device's 600 s.
 set -u
@@ -59,13 +61,30 @@ case "${1:-mjx}" in
     wphys
     ;;
   wgraph)
-    for g in ${WGRAPHS:-WARP_STAGED WARP_STAGED_EX default}; do
+    # episodes cut to $STEPS steps (the rollout alone, as bench --steps does): a mode that recaptures
+    # costs ~18 ms a step, so whole episodes would not fit one call
+    S="--steps ${STEPS:-400}"
+    for g in ${WGRAPHS:-default WARP_STAGED WARP_STAGED_EX JAX}; do
       if [ "$g" = default ]; then unset NSMBS_WARP_GRAPH; else export NSMBS_WARP_GRAPH=$g; fi
-      timeout ${WGRAPH_TIMEOUT:-240} $B --backends warp --batches ${WBATCHES:-512} --solver 20 10 \
+      timeout ${WGRAPH_TIMEOUT:-150} $B --backends warp --batches ${WBATCHES:-512} --solver 20 10 $S --no-raw \
         --json "$OUT/warp_graph_$g.json" 2>&1 | quiet 3
+      [ "$g" = default ] && keep_kernels
     done
+    # MJX's default mode again, now with raw MuJoCo Warp interleaved in the process (as bench does)
     unset NSMBS_WARP_GRAPH
-    keep_kernels
+    timeout ${WGRAPH_TIMEOUT:-150} $B --backends warp --batches ${WBATCHES:-512} --solver 20 10 $S \
+      --json "$OUT/warp_graph_default_raw.json" 2>&1 | quiet 3
+    # the fastest mode at larger batches, with raw alongside
+    best=$(python3 -c "
+import glob, json
+r = [(x['steps_per_s'], f.split('warp_graph_')[1][:-5]) for f in glob.glob('$OUT/warp_graph_*.json')
+     if not f.endswith('_raw.json') for x in json.load(open(f))]
+print(max(r)[1] if r else 'default')")
+    echo "fastest graph mode at ${WBATCHES:-512}: $best" | tee -a "$OUT/bench.log"
+    if [ "$best" = default ]; then unset NSMBS_WARP_GRAPH; else export NSMBS_WARP_GRAPH=$best; fi
+    timeout ${WBEST_TIMEOUT:-200} $B --backends warp --batches ${WBEST_BATCHES:-4096 16384} --solver 20 10 $S \
+      --json "$OUT/warp_best_$best.json" 2>&1 | quiet 4
+    unset NSMBS_WARP_GRAPH
     ;;
   setup)
     ;;

@@ -85,11 +85,12 @@ def _options(iterations=None, ls_iterations=None, timestep=None):
 
 
 def bench_mjx(scene_key, batch, repeats, iterations=None, ls_iterations=None, timestep=None, backend="mjx",
-              steps=None):
+              steps=None, raw=True):
     """Evaluations and physics steps per second of a jittable backend (``mjx`` or ``warp``) at one batch
     size; for ``warp`` also raw MuJoCo Warp with the same controls (``rollout.warp_raw``), interleaved,
     and the ratio. ``steps`` cuts the episodes and then times the rollout alone (as the native bench
-    does), since the outcome needs whole episodes."""
+    does), since the outcome needs whole episodes. ``raw=False`` times ours alone (no raw MuJoCo Warp
+    in the process, e.g. to see whether its kernels and graphs slow ours down)."""
     import jax
     import jax.numpy as jnp
 
@@ -108,7 +109,7 @@ def bench_mjx(scene_key, batch, repeats, iterations=None, ls_iterations=None, ti
     jax.block_until_ready(f(x))
     comp = time.perf_counter() - t
     timers = [lambda: jax.block_until_ready(f(x))]
-    if backend == "warp":
+    if backend == "warp" and raw:
         from nsmbs_jax.rollout.warp_raw import raw_warp
         timers.append(raw_warp(ev.scene, np.asarray(ctrl)))
     times = alternating(timers, repeats)
@@ -203,6 +204,7 @@ def main(argv=None):
     p.add_argument("--timestep", type=float, default=None, help="physics step in seconds (default: the scene's 0.005)")
     p.add_argument("--search", type=int, default=0, help="also time this many NSMBS generations (paper sizes)")
     p.add_argument("--search-seeds", type=int, default=1)
+    p.add_argument("--no-raw", action="store_true", help="warp: time ours alone, without raw MuJoCo Warp alongside")
     p.add_argument("--json")
     p.add_argument("--markdown")
     a = p.parse_args(argv)
@@ -225,7 +227,8 @@ def main(argv=None):
                         add(bench_native(sc, b, th, a.repeats, a.steps))
                 else:
                     for it in solvers:
-                        add(bench_mjx(sc, b, a.repeats, *it, timestep=a.timestep, backend=be, steps=a.steps))
+                        add(bench_mjx(sc, b, a.repeats, *it, timestep=a.timestep, backend=be, steps=a.steps,
+                                          raw=not a.no_raw))
             if a.search:
                 for it in (solvers if be in JITTABLE else [(None, None)]):
                     add(bench_search(sc, be, a.search, a.search_seeds, threads=max(a.threads), iterations=it[0],

@@ -29,16 +29,38 @@ def default_backend() -> str:
     return "mjx" if jax.default_backend() in ("gpu", "tpu", "cuda", "rocm") else "native"
 
 
+#: episodes per compiled program on the CPU (see :class:`Evaluator`)
+CPU_CHUNK = 64
+#: episodes per compiled program of the JIT backends on an accelerator
+ACCELERATOR_CHUNK = 4096
+
+
+def default_chunk(backend: str) -> int:
+    """:data:`CPU_CHUNK` for ``native`` and for MJX/Warp on the CPU, else :data:`ACCELERATOR_CHUNK`:
+    on a GPU the physics of a chunk is one batched program, and chunks run one after another, so
+    small chunks would leave the card idle (a search's 10 x 50 children are one chunk)."""
+    return CPU_CHUNK if backend == "native" or jax.default_backend() == "cpu" else ACCELERATOR_CHUNK
+
+
 @dataclass
 class Evaluator:
+    """``evaluate(genomes [B, G]) -> Outcome`` of one scene on one backend.
+
+    ``chunk``: the batch is cut into pieces of ``min(chunk, B)`` episodes (the last one padded with
+    copies of the first genome), each through one compiled program of that shape, so an episode's
+    result does not depend on the batch it came in (once ``B >= chunk``). Default
+    :func:`default_chunk`."""
+
     scene: object
     policy: PolicyParams
     backend: str
     threads: int | None = None
-    chunk: int = 64
+    chunk: int | None = None
 
     def __post_init__(self):
         s = self.scene
+        if self.chunk is None:
+            self.chunk = default_chunk(self.backend)
         self._outcome = jax.jit(lambda rec, tg: batch_outcome(rec, tg, s.n_steps, s.options.timestep, s.obj.has_parts))
         self._controls = jax.jit(lambda g: batch_controls(g, self.policy))
         if self.backend == "native":
@@ -68,21 +90,23 @@ class Evaluator:
         return g
 
     def pure(self, genomes) -> Outcome:
-        """MJX and Warp only: jittable ``genomes [B, G] -> Outcome``, evaluated in fixed chunks
-        (B % chunk == 0), so an episode's result does not depend on the batch it came in."""
+        """MJX and Warp only: jittable ``genomes [B, G] -> Outcome``, evaluated in chunks of
+        ``min(chunk, B)`` episodes (the last one padded), one after another (``lax.map``)."""
         if self.backend not in JITTABLE:
             raise RuntimeError("Evaluator.pure is the MJX/Warp path; the native backend runs on host threads")
         B = genomes.shape[0]
         c = min(self.chunk, B)
-        if B % c:
-            raise ValueError(f"batch {B} is not a multiple of the chunk {c}")
+        pad = (-B) % c
+        genomes = genomes.astype(jnp.float32)
+        if pad:
+            genomes = jnp.concatenate([genomes, jnp.repeat(genomes[:1], pad, axis=0)])
         s = self.scene
 
         def one_chunk(gk):  # controls, physics and outcome of c genomes: one program whatever B is
             ctrl, tg = batch_controls(gk, self.policy)
             return batch_outcome(self._rollout(ctrl), tg, s.n_steps, s.options.timestep, s.obj.has_parts)
-        out = jax.lax.map(one_chunk, genomes.astype(jnp.float32).reshape((B // c, c) + genomes.shape[1:]))
-        return jax.tree.map(lambda x: x.reshape((B,) + x.shape[2:]), out)
+        out = jax.lax.map(one_chunk, genomes.reshape(((B + pad) // c, c) + genomes.shape[1:]))
+        return jax.tree.map(lambda x: x.reshape((B + pad,) + x.shape[2:])[:B], out)
 
     def _in_chunks(self, f, *args, c=None):
         """``f`` (jitted, batch-first) applied to slices of ``c`` (default ``chunk``) rows of ``args``
@@ -101,15 +125,20 @@ class Evaluator:
         same bits for a genome whatever batch it is in (replays and exports match the search)."""
         return self._in_chunks(self._controls, np.asarray(genomes, np.float32))
 
-    def records(self, genomes) -> tuple[Record, np.ndarray]:
-        """Per-step records and t_grasp for a batch (for tests, replay and export)."""
+    def trajectories(self, genomes) -> tuple[Record, np.ndarray, np.ndarray]:
+        """Per-step records, controls ``[B, N, nu]`` and t_grasp of a batch (for replay and export)."""
         g = self.check(genomes)
         ctrl, tg = self.controls(g)
         if self.backend == "native":
-            return self._native.run(np.asarray(ctrl)), np.asarray(tg)
+            return self._native.run(np.asarray(ctrl)), np.asarray(ctrl), np.asarray(tg)
         # the chunks ``__call__`` runs (physics is costly: a small batch is not padded to ``chunk``)
         rec = self._in_chunks(self._jit_rollout, ctrl, c=min(self.chunk, ctrl.shape[0]))
-        return jax.tree.map(np.asarray, rec), np.asarray(tg)
+        return jax.tree.map(np.asarray, rec), np.asarray(ctrl), np.asarray(tg)
+
+    def records(self, genomes) -> tuple[Record, np.ndarray]:
+        """Per-step records and t_grasp for a batch (for tests, replay and export)."""
+        rec, _, tg = self.trajectories(genomes)
+        return rec, tg
 
     def __call__(self, genomes) -> Outcome:
         g = self.check(genomes)
@@ -117,26 +146,23 @@ class Evaluator:
             ctrl, tg = self.controls(g)
             rec = self._native.run(np.asarray(ctrl))
             return self._in_chunks(self._outcome, rec, np.asarray(tg))
-        B = g.shape[0]
-        c = min(self.chunk, B)
-        pad = (-B) % c
-        gp = np.concatenate([g, np.repeat(g[:1], pad, axis=0)]) if pad else g
-        out = self._jit_pure(jnp.asarray(gp, jnp.float32))
+        out = self._jit_pure(jnp.asarray(g, jnp.float32))
         # Synchronous, like the native path: jaxlib 0.10's CPU client hangs for good when a process
         # exits while a dispatched rollout is still running, which an unread result would allow.
         # (Inside a search the evaluation is ``pure`` under the search's own jit, not this call.)
-        return jax.block_until_ready(jax.tree.map(lambda x: x[:B], out))
+        return jax.block_until_ready(out)
 
 
 def make_evaluator(robot: str, obj: str, backend: str | None = None, *, threads: int | None = None,
-                   interpolation: str = "cubic", options: SceneOptions = SceneOptions(), chunk: int = 64) -> Evaluator:
-    """Builds the evaluator of a robot/object scene on ``backend`` (default: :func:`default_backend`)."""
+                   interpolation: str = "cubic", options: SceneOptions = SceneOptions(), chunk: int | None = None) -> Evaluator:
+    """Builds the evaluator of a robot/object scene on ``backend`` (default: :func:`default_backend`);
+    ``chunk``: episodes per compiled program (default :func:`default_chunk`, see :class:`Evaluator`)."""
     backend = backend or default_backend()
     if backend not in BACKENDS:
         raise InputError(f"unknown backend '{backend}' (known: {', '.join(BACKENDS)})")
     if threads is not None and threads < 1:
         raise InputError(f"threads must be >= 1, got {threads}")
-    if chunk < 1:
+    if chunk is not None and chunk < 1:
         raise InputError(f"chunk must be >= 1, got {chunk}")
     if backend == "warp":
         from .rollout.warp_backend import available

@@ -86,6 +86,7 @@ def test_native_deterministic_across_threads_and_batch():
 
 @pytest.mark.timeout(600)
 def test_mjx_deterministic_across_batch_size():
+    """A batch of 5 in chunks of 2 (the last one padded) gives each genome the bits of a batch of 2."""
     key = "kuka_iiwa14/cube" if "kuka_iiwa14/cube" in FIXTURES else FIX[0]
     r, o = key.split("/")
     g = fixture_genomes(key)
@@ -152,6 +153,17 @@ def test_bad_genomes_and_backend():
         make_evaluator("r2d2", "cube", "native")
     with pytest.raises(InputError, match="chunk must be >= 1, got 0"):
         make_evaluator("kuka_iiwa14", "cube", "native", chunk=0)
+
+
+def test_default_chunk_is_small_on_the_cpu_and_large_on_an_accelerator(monkeypatch):
+    from nsmbs_jax import evaluate
+    assert make_evaluator("kuka_iiwa14", "cube", "native").chunk == evaluate.CPU_CHUNK == 64
+    monkeypatch.setattr(evaluate.jax, "default_backend", lambda: "gpu")
+    assert evaluate.default_chunk("mjx") == evaluate.default_chunk("warp") == evaluate.ACCELERATOR_CHUNK
+    assert evaluate.default_chunk("native") == evaluate.CPU_CHUNK
+    monkeypatch.setattr(evaluate.jax, "default_backend", lambda: "cpu")
+    assert evaluate.default_chunk("mjx") == evaluate.CPU_CHUNK
+    assert make_evaluator("kuka_iiwa14", "cube", "native", chunk=7).chunk == 7
 
 
 def test_warp_backend_without_warp_lang_says_how_to_get_it(monkeypatch):

@@ -95,13 +95,12 @@ def export(run_dir, output, stride=10, chunk=64):
     tq, pos, quat, obj = [], [], [], []
     for i in range(0, len(G), chunk):
         g = G[i:i + chunk]
-        ctrl, _ = ev.controls(g)
-        rec, _ = ev.records(g)
+        rec, ctrl, _ = ev.trajectories(g)
         tq.append(np.asarray(ctrl)[:, ::stride][:, :, s.arm_act].astype(np.float32))
         pos.append(np.asarray(rec.ee_pos)[:, ::stride].astype(np.float32))
         quat.append(np.asarray(rec.ee_quat)[:, ::stride].astype(np.float32))
         obj.append(np.asarray(rec.obj_pos)[:, ::stride].astype(np.float32))
-    n_steps = np.asarray(ctrl).shape[1]
+    n_steps = ctrl.shape[1]
     data = dict(genome=G.astype(np.float32), joint_targets=np.concatenate(tq), ee_pos=np.concatenate(pos),
                 ee_quat=np.concatenate(quat), object_pos=np.concatenate(obj),
                 t=(np.arange(0, n_steps, stride) * s.options.timestep).astype(np.float32),
