@@ -17,6 +17,8 @@
 #             the most CUDA graphs one FFI call cached (32, the cache's limit, means it kept recapturing);
 #             then the default mode with raw MuJoCo Warp interleaved, then the fastest mode at
 #             $WBEST_BATCHES with raw alongside
+#       wcause why the rollout recaptured when called on its own (benchmarks/warp_graph_probe.py): ways of
+#             calling it, XLA flags and step I/O variants (NSMBS_WARP_STEP_IO), then physics and search
 #       setup only the installs (and keeping .wpa's part for the next call)
 # Each part has its own timeout (env *_TIMEOUT) so that a call ends inside the device's 600 s.
 set -u
@@ -86,9 +88,47 @@ print(max(r)[1] if r else 'default')")
       --json "$OUT/warp_best_$best.json" 2>&1 | quiet 4
     unset NSMBS_WARP_GRAPH
     ;;
+  wcause)
+    # why the rollout recaptured when called on its own (found in session 10: XLA's dynamic-slice fusion
+    # fed the FFI call slices of the stacked controls/outputs at a new address every step): one process
+    # per way of calling it (warp_graph_probe.py variants) and per XLA flag in $WXLA, all with the old
+    # step I/O (NSMBS_WARP_STEP_IO=none), then one per NSMBS_WARP_STEP_IO in $WIO; then, if some step I/O
+    # replays, whole episodes at $WBEST_BATCHES with raw alongside and the 10-seed search with it;
+    # else the 10-seed and 100-seed searches
+    P="python3 benchmarks/warp_graph_probe.py --batch ${WBATCHES:-512} --steps ${STEPS:-200} --repeats ${REPEATS:-2}"
+    J="$OUT/warp_cause.jsonl"
+    for v in ${WVARIANTS:-plain map1 loop2}; do
+      NSMBS_WARP_STEP_IO=none timeout ${WGRAPH_TIMEOUT:-90} $P --variant $v 2>&1 | grep '^{' | tee -a "$J"
+    done
+    for x in ${WXLA:---xla_gpu_enable_dynamic_slice_fusion=false}; do
+      NSMBS_WARP_STEP_IO=none XLA_FLAGS=$x timeout ${WGRAPH_TIMEOUT:-90} $P --variant plain 2>&1 | grep '^{\|rror' | tee -a "$J"
+    done
+    for io in ${WIO:-in out inout}; do
+      NSMBS_WARP_STEP_IO=$io timeout ${WGRAPH_TIMEOUT:-90} $P --variant plain 2>&1 | grep '^{\|rror' | sed "s/^{/{\"step_io\": \"$io\", /" | tee -a "$J"
+    done
+    io=$(python3 -c "
+import json
+r = [json.loads(l) for l in open('$J') if l.startswith('{\"step_io')]
+r = [x for x in r if x['warp_graphs_max'] is not None and x['warp_graphs_max'] < 32]
+print(min(r, key=lambda x: x['ms_per_step'])['step_io'] if r else '')" 2>/dev/null)
+    echo "step io that replays: ${io:-none}" | tee -a "$OUT/bench.log"
+    if [ -n "$io" ]; then
+      export NSMBS_WARP_STEP_IO=$io
+      timeout ${WBEST_TIMEOUT:-150} $B --backends warp --batches ${WBEST_BATCHES:-4096 16384} --solver 20 10 \
+        --json "$OUT/warp_physics_io_$io.json" 2>&1 | quiet 4
+      timeout ${WSEARCH_TIMEOUT:-150} $B --backends warp --batches --search 10 --search-seeds 10 --solver 20 10 \
+        --json "$OUT/warp_search_io_$io.json" 2>&1 | quiet 3
+      unset NSMBS_WARP_STEP_IO
+    else
+      timeout ${WSEARCH_TIMEOUT:-150} $B --backends warp --batches --search 10 --search-seeds 10 --solver 20 10 \
+        --json "$OUT/warp_search_default.json" 2>&1 | quiet 3
+      timeout ${WSEARCH100_TIMEOUT:-150} $B --backends warp --batches --search 3 --search-seeds 100 --solver 20 10 \
+        --json "$OUT/warp_search_100.json" 2>&1 | quiet 3
+    fi
+    ;;
   setup)
     ;;
   *)
-    echo "unknown mode $1 (mjx, warp, wphys, setup)"; exit 2
+    echo "unknown mode $1 (mjx, warp, wphys, wgraph, wcause, setup)"; exit 2
     ;;
 esac

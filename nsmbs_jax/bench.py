@@ -121,10 +121,7 @@ def bench_mjx(scene_key, batch, repeats, iterations=None, ls_iterations=None, ti
     row = {"scene": scene_key, "backend": backend, "batch": batch, "threads": None, "device": _device(), "steps": N,
            "solver": f"{opts.iterations}/{opts.ls_iterations}", "timestep": opts.timestep, "evals_per_s": batch / tm, "steps_per_s": batch * N / tm,
            "raw_steps_per_s": raw, "ratio_to_raw": ratio, "compile_s": comp - tm}
-    if backend == "warp":  # how MJX replayed the kernels, and the most graphs one FFI call cached (32: recapturing)
-        from nsmbs_jax.rollout.warp_backend import graph_cache_sizes, graph_mode
-        row.update(warp_graph=getattr(graph_mode(), "name", "default"), warp_graphs_max=max(graph_cache_sizes(), default=None))
-    return row
+    return row | _warp_graphs(backend)
 
 
 def bench_search(scene_key, backend, generations, seeds, threads=None, iterations=None, ls_iterations=None,
@@ -162,11 +159,20 @@ def bench_search(scene_key, backend, generations, seeds, threads=None, iteration
     jax.block_until_ready(st3)
     overhead = (time.perf_counter() - t) / reps
     per_gen = wall / generations
-    return {"scene": scene_key, "backend": backend, "seeds": seeds, "generations": generations, "device": _device(),
-            "solver": f"{opts.iterations}/{opts.ls_iterations}", "timestep": opts.timestep,
-            "wall_s": wall, "per_generation_s": per_gen, "search_overhead_s": overhead,
-            "search_overhead_share": overhead / per_gen, "projected_1000_s": per_gen * 1000, "startup_s": t_first,
-            "evals_per_s": 50 * seeds / per_gen}
+    row = {"scene": scene_key, "backend": backend, "seeds": seeds, "generations": generations, "device": _device(),
+           "solver": f"{opts.iterations}/{opts.ls_iterations}", "timestep": opts.timestep,
+           "wall_s": wall, "per_generation_s": per_gen, "search_overhead_s": overhead,
+           "search_overhead_share": overhead / per_gen, "projected_1000_s": per_gen * 1000, "startup_s": t_first,
+           "evals_per_s": 50 * seeds / per_gen}
+    return row | _warp_graphs(backend)
+
+
+def _warp_graphs(backend):
+    """For ``warp``: MJX's graph mode and the most CUDA graphs one FFI call cached (32: it kept recapturing)."""
+    if backend != "warp":
+        return {}
+    from nsmbs_jax.rollout.warp_backend import graph_cache_sizes, graph_mode
+    return {"warp_graph": getattr(graph_mode(), "name", "default"), "warp_graphs_max": max(graph_cache_sizes(), default=None)}
 
 
 def markdown(rows):

@@ -25,8 +25,13 @@ JITTABLE = ("mjx", "warp")  # backends whose evaluation is a pure JAX function
 
 
 def default_backend() -> str:
-    """``mjx`` when JAX sees an accelerator, else ``native``."""
-    return "mjx" if jax.default_backend() in ("gpu", "tpu", "cuda", "rocm") else "native"
+    """``native`` on the CPU. With an accelerator: ``warp`` where warp-lang is installed (MuJoCo Warp's
+    kernels ran 6.9 M physics steps/s at 16,384 worlds on an H100, MJX-JAX 0.5 M: benchmarks/RESULTS.md),
+    else ``mjx``."""
+    if jax.default_backend() not in ("gpu", "tpu", "cuda", "rocm"):
+        return "native"
+    from .rollout.warp_backend import available
+    return "warp" if jax.default_backend() in ("gpu", "cuda") and available() is None else "mjx"
 
 
 #: episodes per compiled program on the CPU (see :class:`Evaluator`)

@@ -158,6 +158,21 @@ def test_bad_genomes_and_backend():
         make_evaluator("kuka_iiwa14", "cube", "native", chunk=0)
 
 
+def test_default_backend_is_native_on_the_cpu_and_warp_on_a_gpu_when_installed(monkeypatch):
+    from nsmbs_jax import evaluate
+    from nsmbs_jax.rollout import warp_backend
+    monkeypatch.setattr(evaluate.jax, "default_backend", lambda: "cpu")
+    assert evaluate.default_backend() == "native"
+    monkeypatch.setattr(evaluate.jax, "default_backend", lambda: "gpu")
+    monkeypatch.setattr(warp_backend, "available", lambda: None)
+    assert evaluate.default_backend() == "warp"
+    monkeypatch.setattr(warp_backend, "available", lambda: "the warp backend needs the warp-lang package")
+    assert evaluate.default_backend() == "mjx"
+    monkeypatch.setattr(evaluate.jax, "default_backend", lambda: "tpu")  # MuJoCo Warp is CUDA (or CPU) only
+    monkeypatch.setattr(warp_backend, "available", lambda: None)
+    assert evaluate.default_backend() == "mjx"
+
+
 def test_default_chunk_is_small_on_the_cpu_and_large_on_an_accelerator(monkeypatch):
     from nsmbs_jax import evaluate
     assert make_evaluator("kuka_iiwa14", "cube", "native").chunk == evaluate.CPU_CHUNK == 64

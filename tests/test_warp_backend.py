@@ -45,6 +45,23 @@ def test_contact_overflow_makes_the_episode_unstable():
     assert not np.asarray(starved.finite).any()
 
 
+def test_step_io_copies_change_no_result(monkeypatch):
+    """The step's control and sensor row pass through a computed buffer (``+ 0.0 * time``) so that, on a
+    GPU, MuJoCo Warp's FFI call sees the same addresses every step and MJX replays one CUDA graph
+    instead of capturing one per step (RESULTS.md, session 10). The copies must not change a value."""
+    ev = evaluator("kuka_iiwa14", "cube", "native")
+    ctrl, _ = ev._controls(jnp.asarray(fixture_genomes("kuka_iiwa14/cube")))
+    ctrl = ctrl[:, :30]
+    build = warp_backend.make_batch_rollout.__wrapped__  # not the cached one: the variant is read at build time
+    monkeypatch.delenv("NSMBS_WARP_STEP_IO", raising=False)
+    copied = jax.jit(build(ev.scene, 2))(ctrl)
+    monkeypatch.setenv("NSMBS_WARP_STEP_IO", "none")
+    sliced = jax.jit(build(ev.scene, 2))(ctrl)
+    assert np.asarray(copied.touch).any() or np.asarray(copied.obj_table).all()  # a real episode, not zeros
+    for a, b, name in zip(copied, sliced, copied._fields):
+        np.testing.assert_array_equal(np.asarray(a), np.asarray(b), err_msg=name)
+
+
 def test_warp_rollout_rejects_another_batch_size():
     ev = evaluator("kuka_iiwa14", "cube", "native")
     with pytest.raises(ValueError, match="runs 2 worlds, got a batch of 3"):

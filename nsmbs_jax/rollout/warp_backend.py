@@ -129,10 +129,24 @@ def make_batch_rollout(scene, nworld: int, contacts: int = CONTACTS_PER_WORLD):
         d0 = d0.replace(qpos=jnp.asarray(scene.initial_qpos(), jnp.float32),
                         ctrl=jnp.asarray(scene.ctrl_open, jnp.float32))
 
+    # The step's control goes in, and its sensor row comes out, through a small computed buffer
+    # (``+ 0.0 * d.time``, which XLA may not fold for floats) rather than as a slice of the scan's
+    # stacked controls or outputs. Otherwise XLA's dynamic-slice fusion hands MuJoCo Warp's FFI call a
+    # pointer into the stacked array, at a new address every step; MJX's WARP graph mode keys its
+    # CUDA graphs by buffer address, so it captured a new graph at every step: 19.7 ms a step against
+    # 0.68 ms at 512 worlds on an H100 (benchmarks/warp_graph_probe.py, RESULTS.md session 10).
+    # NSMBS_WARP_STEP_IO=in|out|none keeps only one side or neither (for that probe).
+    io = os.environ.get("NSMBS_WARP_STEP_IO", "inout")
+
     def one(ctrl):
         def step(d, u):
+            if "in" in io:
+                u = u + 0.0 * d.time
             d = mjx.step(mx, d.replace(ctrl=u))
-            return d, (d.sensordata, (d._impl.overflow & real) != 0)
+            sd = d.sensordata
+            if "out" in io:
+                sd = sd + 0.0 * d.time
+            return d, (sd, (d._impl.overflow & real) != 0)
         _, out = jax.lax.scan(step, d0, ctrl)
         return out
 

@@ -30,7 +30,7 @@ class RunConfig:
     seeds: int = 1
     seed: int = 0
     generations: int = 20
-    backend: str | None = None  # None: mjx with an accelerator, native without
+    backend: str | None = None  # None: evaluate.default_backend() (native on the CPU; warp, else mjx, on a GPU)
     threads: int | None = None
     interpolation: str = "cubic"
     iterations: int = 20
