@@ -60,6 +60,10 @@ def test_step_io_copies_change_no_result(monkeypatch):
     assert np.asarray(copied.touch).any() or np.asarray(copied.obj_table).all()  # a real episode, not zeros
     for a, b, name in zip(copied, sliced, copied._fields):
         np.testing.assert_array_equal(np.asarray(a), np.asarray(b), err_msg=name)
+    monkeypatch.setenv("NSMBS_WARP_STEP_IO", "both")
+    from nsmbs_jax.errors import InputError
+    with pytest.raises(InputError, match="NSMBS_WARP_STEP_IO=both is not one of inout, in, out, none"):
+        build(ev.scene, 2)
 
 
 def test_warp_rollout_rejects_another_batch_size():

@@ -76,6 +76,20 @@ def graph_mode():
         raise InputError(f"NSMBS_WARP_GRAPH={name} is not a graph mode (one of {names})") from None
 
 
+#: values of ``NSMBS_WARP_STEP_IO`` (see :func:`make_batch_rollout`)
+STEP_IO = ("inout", "in", "out", "none")
+
+
+def step_io() -> str:
+    """Which of the step's control (``in``) and sensor row (``out``) go through a computed buffer:
+    ``NSMBS_WARP_STEP_IO``, default ``inout`` (the others are for ``benchmarks/warp_graph_probe.py``)."""
+    io = os.environ.get("NSMBS_WARP_STEP_IO", "inout").lower()
+    if io not in STEP_IO:
+        from ..errors import InputError
+        raise InputError(f"NSMBS_WARP_STEP_IO={io} is not one of {', '.join(STEP_IO)}")
+    return io
+
+
 def graph_cache_sizes() -> list[int]:
     """CUDA graphs cached by each of MJX's MuJoCo Warp FFI calls made so far in this process (all 0 on
     the CPU). In the ``WARP`` graph mode a call keeps at most 32, keyed by its buffers' addresses, so a
@@ -136,7 +150,7 @@ def make_batch_rollout(scene, nworld: int, contacts: int = CONTACTS_PER_WORLD):
     # CUDA graphs by buffer address, so it captured a new graph at every step: 19.7 ms a step against
     # 0.68 ms at 512 worlds on an H100 (benchmarks/warp_graph_probe.py, RESULTS.md session 10).
     # NSMBS_WARP_STEP_IO=in|out|none keeps only one side or neither (for that probe).
-    io = os.environ.get("NSMBS_WARP_STEP_IO", "inout")
+    io = step_io()
 
     def one(ctrl):
         def step(d, u):
