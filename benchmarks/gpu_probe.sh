@@ -19,6 +19,12 @@
 #             $WBEST_BATCHES with raw alongside
 #       wcause why the rollout recaptured when called on its own (benchmarks/warp_graph_probe.py): ways of
 #             calling it, XLA flags and step I/O variants (NSMBS_WARP_STEP_IO), then physics and search
+#       split  where a generation's time goes (benchmarks/search_split.py): 10 seeds, every part, with a
+#             Perfetto trace of one generation in $OUT/trace
+#       cli   `nsmbs run --backend warp` end to end, once per seed count in $CLI_SEEDS with the matching
+#             generation count in $CLI_GENS (default chunk, checkpoints, records); each run's timing.jsonl,
+#             summary.json and config.json in $OUT/cli_<seeds>/
+#       chunks the 100-seed generation at each chunk size in $CHUNKS (5000 children: one chunk, or two)
 #       setup only the installs (and keeping .wpa's part for the next call)
 # Each part has its own timeout (env *_TIMEOUT) so that a call ends inside the device's 600 s.
 set -u
@@ -126,9 +132,29 @@ print(min(r, key=lambda x: x['ms_per_step'])['step_io'] if r else '')" 2>/dev/nu
         --json "$OUT/warp_search_100.json" 2>&1 | quiet 3
     fi
     ;;
+  split)
+    SP="python3 benchmarks/search_split.py --backend warp"
+    timeout ${SPLIT_TIMEOUT:-240} $SP --seeds 10 --repeats 3 --scan 3 --trace "$OUT/trace" 2>&1 | grep '^{\|rror' | tee -a "$OUT/split.jsonl"
+    ;;
+  cli)
+    G=(${CLI_GENS:-30 20}); i=0
+    for s in ${CLI_SEEDS:-10 100}; do
+      rm -rf /tmp/run; mkdir -p "$OUT/cli_$s"
+      ( time timeout ${RUN_TIMEOUT:-200} python3 -m nsmbs_jax.cli run --robot kuka_iiwa14 --object cube --backend warp \
+          --seeds $s --generations ${G[$i]} --out /tmp/run --quiet ) 2>&1 | grep -v -i "warning" | tail -8 | tee "$OUT/cli_$s/run.log"
+      cp /tmp/run/timing.jsonl /tmp/run/summary.json /tmp/run/config.json "$OUT/cli_$s/" 2>/dev/null
+      i=$((i + 1))
+    done
+    ;;
+  chunks)
+    for c in ${CHUNKS:-5000 4096 2500}; do
+      timeout ${CHUNK_TIMEOUT:-120} python3 benchmarks/search_split.py --backend warp --seeds ${CSEEDS:-100} --chunk $c \
+        --repeats 2 --scan 2 --only generation scan 2>&1 | grep '^{\|rror' | tee -a "$OUT/chunks.jsonl"
+    done
+    ;;
   setup)
     ;;
   *)
-    echo "unknown mode $1 (mjx, warp, wphys, wgraph, wcause, setup)"; exit 2
+    echo "unknown mode $1 (mjx, warp, wphys, wgraph, wcause, split, cli, chunks, setup)"; exit 2
     ;;
 esac

@@ -41,6 +41,7 @@ def main(argv=None):
     import jax.numpy as jnp
     import numpy as np
 
+    from nsmbs_jax.bench import alternating
     from nsmbs_jax.evaluate import make_evaluator
     from nsmbs_jax.rollout.warp_backend import graph_cache_sizes, graph_mode
 
@@ -67,12 +68,7 @@ def main(argv=None):
     t = time.perf_counter()
     jax.block_until_ready(f(*args))
     first = time.perf_counter() - t
-    times = []
-    for _ in range(a.repeats):
-        t = time.perf_counter()
-        jax.block_until_ready(f(*args))
-        times.append(time.perf_counter() - t)
-    tm = statistics.median(times)
+    tm = statistics.median(alternating([lambda: jax.block_until_ready(f(*args))], a.repeats)[0])
     row = {"variant": a.variant, "scene": a.scene, "batch": a.batch, "steps": a.steps, "passes": passes,
            "ms_per_step": 1e3 * tm / (a.steps * passes), "steps_per_s": a.batch * a.steps * passes / tm,
            "compile_s": first - tm, "warp_graph": getattr(graph_mode(), "name", "default"),

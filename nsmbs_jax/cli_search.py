@@ -68,6 +68,15 @@ def _parse_vary(items):
     return out
 
 
+def _last_timing(out):
+    """The last line of the run directory's timing.jsonl (this call's), or None."""
+    try:
+        with open(os.path.join(out, "timing.jsonl")) as fh:
+            return json.loads(fh.read().splitlines()[-1])
+    except (OSError, IndexError, ValueError):
+        return None
+
+
 def _print_summary(s, out):
     a = s["aggregate"]
     fs = a["first_success_generation"]["mean"]
@@ -76,6 +85,13 @@ def _print_summary(s, out):
           f"coverage {100 * a['coverage']['mean']:.1f} %, sample efficiency {100 * a['sample_efficiency']['mean']:.2f} %, "
           f"successful runs {100 * a['successful_run_rate']:.0f} %, first success gen {('%.0f' % fs) if fs is not None else '-'}"
           f"  -> {out}")
+    tm = _last_timing(out)
+    if tm and tm["to_generation"] > tm["from_generation"]:
+        steady = tm["steady_s_per_generation"]
+        print(f"  generations {tm['from_generation']}..{tm['to_generation']}: {tm['search_s']:.1f} s"
+              f" ({tm['evaluations_per_s'] or 0:,.0f} evaluations/s"
+              + (f", {steady:.2f} s a generation after the first chunk" if steady else "")
+              + f"), start-up {tm['startup_s']:.1f} s on {tm['device']}")
     for v in s.get("variants", []):
         a = v["aggregate"]
         vals = " ".join(f"{n}={x:g}" for n, x in v["values"].items())

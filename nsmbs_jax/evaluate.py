@@ -28,22 +28,26 @@ def default_backend() -> str:
     """``native`` on the CPU. With an accelerator: ``warp`` where warp-lang is installed (MuJoCo Warp's
     kernels ran 6.9 M physics steps/s at 16,384 worlds on an H100, MJX-JAX 0.5 M: benchmarks/RESULTS.md),
     else ``mjx``."""
-    if jax.default_backend() not in ("gpu", "tpu", "cuda", "rocm"):
+    platform = jax.default_backend()
+    if platform not in ("gpu", "tpu", "cuda", "rocm"):
         return "native"
     from .rollout.warp_backend import available
-    return "warp" if jax.default_backend() in ("gpu", "cuda") and available() is None else "mjx"
+    return "warp" if platform in ("gpu", "cuda") and available() is None else "mjx"
 
 
 #: episodes per compiled program on the CPU (see :class:`Evaluator`)
 CPU_CHUNK = 64
-#: episodes per compiled program of the JIT backends on an accelerator
-ACCELERATOR_CHUNK = 4096
+#: episodes per compiled program of the JIT backends on an accelerator: a card runs more steps a second
+#: the more worlds it steps at once (warp, H100: 3.5 M steps/s at 4,096, 6.9 M at 16,384), and chunks
+#: run one after another, so a batch cut in two costs twice the latency: 100 seeds' 5,000 children took
+#: 2.40 s a generation as one chunk, 4.37 s as two of 4,096 and 3.89 s as two of 2,500 (H100,
+#: benchmarks/search_split.py, RESULTS.md session 11); one chunk held 3.1 GB of the card's memory
+ACCELERATOR_CHUNK = 16384
 
 
 def default_chunk(backend: str) -> int:
-    """:data:`CPU_CHUNK` for ``native`` and for MJX/Warp on the CPU, else :data:`ACCELERATOR_CHUNK`:
-    on a GPU the physics of a chunk is one batched program, and chunks run one after another, so
-    small chunks would leave the card idle (a search's 10 x 50 children are one chunk)."""
+    """:data:`CPU_CHUNK` for ``native`` and for MJX/Warp on the CPU, else :data:`ACCELERATOR_CHUNK`
+    (a search's children, up to 327 seeds of 50, are then one chunk)."""
     return CPU_CHUNK if backend == "native" or jax.default_backend() == "cpu" else ACCELERATOR_CHUNK
 
 

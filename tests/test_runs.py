@@ -57,6 +57,11 @@ def test_run_directory_format(reference):
     s = json.load(open(os.path.join(reference, "summary.json")))
     assert s["complete"] and len(s["seeds"]) == 2 and "successful_run_rate" in s["aggregate"]
     assert all(k in s["seeds"][0] for k in ("successes", "coverage", "sample_efficiency", "first_success_generation"))
+    (tm,) = [json.loads(x) for x in open(os.path.join(reference, "timing.jsonl"))]
+    assert (tm["from_generation"], tm["to_generation"], tm["runs"], tm["backend"]) == (0, 4, 2, "native")
+    assert tm["evaluations"] == 2 * 4 * 6  # generation 0 counts as start-up
+    assert tm["startup_s"] > 0 and tm["search_s"] > 0 and tm["evaluations_per_s"] == tm["evaluations"] / tm["search_s"]
+    assert 0 < tm["steady_s_per_generation"] < tm["search_s"]  # native: one generation a chunk, 3 after the first
 
 
 def test_interrupt_then_resume_is_exact(reference, tmp_path):
@@ -65,6 +70,8 @@ def test_interrupt_then_resume_is_exact(reference, tmp_path):
     assert not json.load(open(os.path.join(d, "summary.json")))["complete"]
     run(None, d, resume=True, progress=False)
     same(contents(reference), contents(d))
+    spans = [(x["from_generation"], x["to_generation"], x["evaluations"]) for x in map(json.loads, open(os.path.join(d, "timing.jsonl")))]
+    assert spans == [(0, 1, 12), (1, 4, 36)]  # one line per call
 
 
 def test_kill_between_checkpoints_then_resume_is_exact(reference, tmp_path):
@@ -238,3 +245,20 @@ def test_solver_caps_reach_the_scene_and_the_run_directory(tmp_path, monkeypatch
     assert RunConfig.from_dict(old).scene_options() == RunConfig().scene_options()
     with pytest.raises(InputError, match="got 0 and 10"):
         RunConfig(iterations=0)
+
+
+def test_versions_fall_back_to_loaded_modules(monkeypatch):
+    """Wheels unpacked onto the path (no package metadata, as on the GPU machines) still record versions."""
+    import importlib.metadata as md
+
+    import jax
+    import mujoco
+
+    from nsmbs_jax.runs import runner
+
+    def missing(name):
+        raise md.PackageNotFoundError(name)
+    monkeypatch.setattr(md, "version", missing)
+    v = runner._versions()
+    assert v["mujoco"] == mujoco.__version__ and v["jax"] == jax.__version__ and v["nsmbs_jax"]
+    assert v["mujoco-mjx"] is None and v["device"] == jax.devices()[0].device_kind

@@ -5,6 +5,7 @@ Run directory:
   metrics.jsonl    one line per seed per generation (cumulative values)
   summary.json     per seed and aggregated metrics
   repertoire.npz   every successful evaluation (append-only chunks, see runs.repertoire)
+  timing.jsonl     one line per call of run/resume: where its time went and evaluations per second
   checkpoints/     orbax checkpoints every ``checkpoint_every`` generations, at the end, on SIGINT/SIGTERM
 """
 from __future__ import annotations
@@ -29,15 +30,21 @@ from .metrics import N_CELLS, aggregate, quaternion_cell, summarize_seed
 
 
 def _versions():
+    """Versions of what a run's numbers depend on, and the device they came from. A package found
+    on the path but not installed (no metadata, e.g. wheels unpacked with ``pip --target``) gives its
+    module's ``__version__``, if that module is loaded."""
     from importlib.metadata import version
     out = {}
-    for p in ("nsmbs_jax", "jax", "jaxlib", "mujoco", "mujoco-mjx", "numpy"):
+    for dist, mod in (("nsmbs_jax", "nsmbs_jax"), ("jax", "jax"), ("jaxlib", "jaxlib"), ("mujoco", "mujoco"),
+                      ("mujoco-mjx", None), ("warp-lang", "warp"), ("numpy", "numpy")):
         try:
-            out[p] = version(p)
+            out[dist] = version(dist)
         except Exception:
-            out[p] = None
+            v = getattr(sys.modules.get(mod or ""), "__version__", None)
+            out[dist] = str(v) if v is not None else None
     out["python"] = sys.version.split()[0]
     out["jax_backend"] = jax.default_backend()
+    out["device"] = getattr(jax.devices()[0], "device_kind", None)
     return out
 
 
@@ -111,6 +118,7 @@ def run(config: RunConfig, out_dir: str, *, resume: bool = False, overwrite: boo
     from ..evaluate import default_backend, make_evaluator
     from ..search import make_search
 
+    t_call = time.time()
     if not resume and config is None:
         raise InputError("a RunConfig is needed unless resuming")
     _prepare_dir(out_dir, resume, overwrite)
@@ -234,12 +242,16 @@ def run(config: RunConfig, out_dir: str, *, resume: bool = False, overwrite: boo
     chunk = 1 if backend == "native" else min(10, config.checkpoint_every)
     t0, e0 = time.time(), int(host.evaluations.sum())
     done_here = 0
+    chunk_s = []  # seconds of each scanned chunk of generations (the first one compiles it)
     with _Stop() as stop:
         while gen < target and not stop.flag and (stop_after is None or done_here < stop_after):
             n = min(chunk, target - gen, config.checkpoint_every - gen % config.checkpoint_every)
             if stop_after is not None:
                 n = min(n, stop_after - done_here)
+            tc = time.time()
             states, ch, out = search.steps(states, n)
+            jax.block_until_ready(out)
+            chunk_s.append((n, time.time() - tc))
             rows_l, lines_l = [], []
             for j in range(n):
                 rows, lines = record(gen + 1 + j, ch[j], jax.tree.map(lambda x: x[j], out))
@@ -258,9 +270,27 @@ def run(config: RunConfig, out_dir: str, *, resume: bool = False, overwrite: boo
             save_ckpt(gen, states)  # interrupted: keep what was done
     if bar is not None:
         bar.close()
+    _append_timing(os.path.join(out_dir, "timing.jsonl"), backend, R, start_gen, gen, t_call, t0, chunk_s,
+                   int(host.evaluations.sum()) - e0)
     summary = _summary(config, backend, seeds, variant, host, is_mug, gen)
     _atomic_json(os.path.join(out_dir, "summary.json"), summary)
     return summary
+
+
+def _append_timing(path, backend, runs, g0, g1, t_call, t_loop, chunk_s, evaluations):
+    """One line of timing.jsonl: ``startup_s`` (evaluator, compiles, generation 0 or the restore),
+    ``search_s`` (generations g0..g1, checkpoints and records included), ``steady_s_per_generation``
+    (the scanned chunks after the first, which compiled the scan; None with a single chunk)."""
+    now = time.time()
+    later = chunk_s[1:]
+    steady = sum(s for _, s in later) / sum(n for n, _ in later) if later else None
+    line = {"from_generation": int(g0), "to_generation": int(g1), "runs": int(runs), "backend": backend,
+            "device": getattr(jax.devices()[0], "device_kind", None), "startup_s": t_loop - t_call,
+            "search_s": now - t_loop, "evaluations": int(evaluations),
+            "evaluations_per_s": evaluations / (now - t_loop) if now > t_loop and evaluations else None,
+            "steady_s_per_generation": steady}
+    with open(path, "a") as fh:
+        fh.write(json.dumps(line) + "\n")
 
 
 def _summary(config, backend, seeds, variant, host, is_mug, gen):
