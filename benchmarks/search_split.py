@@ -95,16 +95,16 @@ def main(argv=None):
     med = {k: statistics.median(t) for k, t in zip(names, times)}
     if "scan" in med:
         med["scan"] /= a.scan
-    def get(k):  # NaN for a part not timed (--only), written as null
-        return med.get(k, float("nan"))
-    parts = get("controls") + get("rollout") + get("outcome")
-    row = {"scene": a.scene, "backend": a.backend, "seeds": a.seeds, "children": B, "steps": int(ctrl.shape[1]),
+    def diff(a, *bs):  # seconds of part a less parts bs; None unless all were timed (--only)
+        return med[a] - sum(med[b] for b in bs) if all(k in med for k in (a, *bs)) else None
+    N = int(ctrl.shape[1])
+    row = {"scene": a.scene, "backend": a.backend, "seeds": a.seeds, "children": B, "steps": N,
            "device": _device(), **{f"{k}_s": v for k, v in med.items()},
            "chunk": ev.chunk,
-           "ms_per_step_rollout": 1e3 * get("rollout") / int(ctrl.shape[1]),
-           "pure_minus_parts_s": get("pure") - parts, "generation_rest_s": get("generation") - get("pure") - get("ask_tell"),
+           "ms_per_step_rollout": 1e3 * med["rollout"] / N if "rollout" in med else None,
+           "pure_minus_parts_s": diff("pure", "controls", "rollout", "outcome"),
+           "generation_rest_s": diff("generation", "pure", "ask_tell"),
            "first_call_s": compile_s, "peak_bytes": _peak()} | _warp_graphs(a.backend)
-    row = {k: (None if isinstance(v, float) and v != v else v) for k, v in row.items()}
     print(json.dumps(row), flush=True)
     if a.trace:
         jax.profiler.start_trace(a.trace, create_perfetto_trace=True)

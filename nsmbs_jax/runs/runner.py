@@ -44,8 +44,13 @@ def _versions():
             out[dist] = str(v) if v is not None else None
     out["python"] = sys.version.split()[0]
     out["jax_backend"] = jax.default_backend()
-    out["device"] = getattr(jax.devices()[0], "device_kind", None)
+    out["device"] = _device_kind()
     return out
+
+
+def _device_kind():
+    """The first JAX device's kind (e.g. ``NVIDIA H100 80GB HBM3``, ``cpu``)."""
+    return getattr(jax.devices()[0], "device_kind", None)
 
 
 def _atomic_json(path, obj):
@@ -285,7 +290,7 @@ def _append_timing(path, backend, runs, g0, g1, t_call, t_loop, chunk_s, evaluat
     later = chunk_s[1:]
     steady = sum(s for _, s in later) / sum(n for n, _ in later) if later else None
     line = {"from_generation": int(g0), "to_generation": int(g1), "runs": int(runs), "backend": backend,
-            "device": getattr(jax.devices()[0], "device_kind", None), "startup_s": t_loop - t_call,
+            "device": _device_kind(), "startup_s": t_loop - t_call,
             "search_s": now - t_loop, "evaluations": int(evaluations),
             "evaluations_per_s": evaluations / (now - t_loop) if now > t_loop and evaluations else None,
             "steady_s_per_generation": steady}
