@@ -47,10 +47,10 @@ def _run_config(args):
         over.update(iterations=args.solver[0], ls_iterations=args.solver[1])
     if args.vary:
         over["vary"] = _parse_vary(args.vary)
+    s = {k: getattr(args, k) for k in ("mu", "lam", "k", "archive_add") if getattr(args, k) is not None}
     if args.config:
-        return RunConfig.from_file(args.config, **over)
+        return RunConfig.from_file(args.config, search=s, **over)
     over = {k: v for k, v in over.items() if v is not None}
-    s = {k: getattr(args, k) for k in ("mu", "lam", "k") if getattr(args, k) is not None}
     algo = over.get("algo", "nsmbs")
     return RunConfig(search=SearchConfig(algo=algo, **s), **over)
 
@@ -179,6 +179,8 @@ def add_commands(sub):
     s.add_argument("--mu", type=int)
     s.add_argument("--lam", type=int)
     s.add_argument("--k", type=int)
+    s.add_argument("--archive-add", type=int, dest="archive_add",
+                   help="children added to the novelty archive each generation (default 10; at most --lam)")
     s.add_argument("--checkpoint-every", type=int, dest="checkpoint_every")
     s.add_argument("--solver", nargs=2, type=int, metavar=("ITER", "LS"),
                    help="constraint solver / line-search iteration caps (default 20 10; 6 6 is faster on a GPU and kept every fixture grasp)")

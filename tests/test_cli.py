@@ -142,6 +142,27 @@ def test_solver_flag_sets_the_caps():
     assert _run_config(p.parse_args(["run"])).iterations == 20
 
 
+def test_search_flags_win_over_a_config_file(tmp_path):
+    import argparse
+
+    from nsmbs_jax.cli_search import _run_config, add_commands
+    from nsmbs_jax.errors import InputError
+    p = argparse.ArgumentParser()
+    add_commands(p.add_subparsers())
+    f = tmp_path / "c.toml"
+    f.write_text('robot = "baxter"\nseeds = 3\n[search]\nmu = 40\nlam = 30\narchive_add = 6\n')
+    cfg = _run_config(p.parse_args(["run", "--config", str(f), "--lam", "20", "--archive-add", "4", "--seeds", "2"]))
+    assert (cfg.robot, cfg.seeds, cfg.search.mu, cfg.search.lam, cfg.search.archive_add) == ("baxter", 2, 40, 20, 4)
+    cfg = _run_config(p.parse_args(["run", "--config", str(f)]))
+    assert (cfg.seeds, cfg.search.lam, cfg.search.archive_add) == (3, 30, 6)
+    assert _run_config(p.parse_args(["run", "--lam", "5", "--archive-add", "5"])).search.archive_add == 5
+    with pytest.raises(InputError, match=r"archive_add .* must be in \[0, lam=5\], got 10"):
+        _run_config(p.parse_args(["run", "--lam", "5"]))
+    f.write_text('search = 3\n')
+    with pytest.raises(InputError, match="search must be a table"):
+        _run_config(p.parse_args(["run", "--config", str(f)]))
+
+
 def test_readme_commands_match_ci():
     readme = open(os.path.join(ROOT, "README.md")).read()
     ci = open(os.path.join(ROOT, ".ci", "run")).read()

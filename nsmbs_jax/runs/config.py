@@ -112,6 +112,8 @@ class RunConfig:
             raise InputError(f"unknown config keys: {', '.join(sorted(unknown))}")
         d.pop("versions", None)
         s = d.pop("search", {}) or {}
+        if not isinstance(s, dict):
+            raise InputError(f"search must be a table of SearchConfig fields, got {type(s).__name__}")
         sknown = {f.name for f in dataclasses.fields(SearchConfig)}
         if set(s) - sknown:
             raise InputError(f"unknown search config keys: {', '.join(sorted(set(s) - sknown))}")
@@ -122,7 +124,9 @@ class RunConfig:
             raise InputError(f"bad config: {exc}") from None
 
     @classmethod
-    def from_file(cls, path: str, **overrides) -> "RunConfig":
+    def from_file(cls, path: str, search: dict | None = None, **overrides) -> "RunConfig":
+        """The config in a TOML or JSON file; ``overrides`` (top-level fields) and ``search``
+        (:class:`SearchConfig` fields) that are not ``None`` replace the file's values."""
         import tomllib
         try:
             with open(path, "rb") as fh:
@@ -131,5 +135,10 @@ class RunConfig:
             raise InputError(f"config file not found: {path}") from None
         except Exception as exc:
             raise InputError(f"malformed config file {path}: {exc}") from None
+        if not isinstance(d, dict):
+            raise InputError(f"malformed config file {path}: expected a table of RunConfig fields")
         d.update({k: v for k, v in overrides.items() if v is not None})
+        search = {k: v for k, v in (search or {}).items() if v is not None}
+        if search:
+            d["search"] = {**(d.get("search") or {}), **search}
         return cls.from_dict(d)

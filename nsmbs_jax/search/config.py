@@ -41,7 +41,8 @@ class SearchConfig:
         if self.k >= self.mu:
             raise InputError(f"k ({self.k}) must be smaller than the population mu ({self.mu})")
         if self.archive_add < 0 or self.archive_add > self.lam:
-            raise InputError(f"archive_add must be in [0, lam={self.lam}], got {self.archive_add}")
+            raise InputError(f"archive_add (children added to the archive each generation) must be in "
+                             f"[0, lam={self.lam}], got {self.archive_add}")
         for f in ("p_crossover", "p_gene"):
             if not 0.0 <= getattr(self, f) <= 1.0:
                 raise InputError(f"{f} must be a probability in [0, 1], got {getattr(self, f)}")
