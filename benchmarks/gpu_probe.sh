@@ -25,6 +25,10 @@
 #             generation count in $CLI_GENS (default chunk, checkpoints, records); each run's timing.jsonl,
 #             summary.json and config.json in $OUT/cli_<seeds>/
 #       chunks the 100-seed generation at each chunk size in $CHUNKS (5000 children: one chunk, or two)
+#       stages where a raw MuJoCo Warp step's time goes (benchmarks/warp_stages.py): one graph per stage and
+#             per option variant at $SBATCHES (default 512 4096), kernels a stage launches, contact counts
+#       cputhreads the native backend's C rollouts at $CTHREADS threads on the host's CPU
+#             (benchmarks/native_threads.py): plain vs sensor model, fresh vs reused outputs, thread pool
 #       setup only the installs (and keeping .wpa's part for the next call)
 # Each part has its own timeout (env *_TIMEOUT) so that a call ends inside the device's 600 s.
 set -u
@@ -152,9 +156,18 @@ print(min(r, key=lambda x: x['ms_per_step'])['step_io'] if r else '')" 2>/dev/nu
         --repeats 2 --scan 2 --only generation scan 2>&1 | grep '^{\|rror' | tee -a "$OUT/chunks.jsonl"
     done
     ;;
+  stages)
+    timeout ${STAGES_TIMEOUT:-400} python3 benchmarks/warp_stages.py --batches ${SBATCHES:-512 4096} --replays ${REPLAYS:-200} \
+      --rounds ${ROUNDS:-3} 2>&1 | grep '^{\|rror' | tee -a "$OUT/stages.jsonl"
+    keep_kernels
+    ;;
+  cputhreads)
+    JAX_PLATFORMS=cpu timeout ${CT_TIMEOUT:-400} python3 benchmarks/native_threads.py kuka_iiwa14/cube --batch ${CBATCH:-64} \
+      --threads ${CTHREADS:-1 2 4 8} --repeats ${REPEATS:-5} 2>&1 | grep -v -i warning | tee -a "$OUT/cputhreads.md"
+    ;;
   setup)
     ;;
   *)
-    echo "unknown mode $1 (mjx, warp, wphys, wgraph, wcause, split, cli, chunks, setup)"; exit 2
+    echo "unknown mode $1 (mjx, warp, wphys, wgraph, wcause, split, cli, chunks, stages, cputhreads, setup)"; exit 2
     ;;
 esac

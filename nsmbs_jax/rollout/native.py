@@ -33,19 +33,23 @@ class NativeEvaluator:
         self.initial_state = np.zeros(mujoco.mj_stateSize(self.model, self._spec))
         mujoco.mj_getState(self.model, d, self.initial_state, self._spec)
 
-    def run(self, ctrl: np.ndarray) -> Record:
-        """ctrl [B, N, nu] -> :class:`Record` of numpy arrays [B, N, ...]."""
+    def rollout(self, ctrl: np.ndarray) -> np.ndarray:
+        """ctrl [B, N, nu] -> sensordata [B, N, nsensordata], written by the C threads straight into
+        a fresh array (the record's fields are views of it)."""
         ctrl = np.ascontiguousarray(ctrl, dtype=np.float64)
         B, N, _ = ctrl.shape
         sens = np.empty((B, N, self.model.nsensordata))
         for i in range(0, B, self.chunk):
             c = ctrl[i:i + self.chunk]
             nb = c.shape[0]
-            init = np.repeat(self.initial_state[None], nb, axis=0)
-            _, sd = mj_rollout.rollout(self.model, self._datas[: max(1, min(self.threads, nb))], init, c,
-                                       initial_warmstart=np.zeros((nb, self.model.nv)))
-            sens[i:i + nb] = sd
-        return self.parse(sens)
+            mj_rollout.rollout(self.model, self._datas[: max(1, min(self.threads, nb))],
+                               np.repeat(self.initial_state[None], nb, axis=0), c,
+                               initial_warmstart=np.zeros((nb, self.model.nv)), sensordata=sens[i:i + nb])
+        return sens
+
+    def run(self, ctrl: np.ndarray) -> Record:
+        """ctrl [B, N, nu] -> :class:`Record` of numpy arrays [B, N, ...]."""
+        return self.parse(self.rollout(ctrl))
 
     def parse(self, sd: np.ndarray) -> Record:
         return sensors.parse(self.scene, self.model, sd)

@@ -1,0 +1,81 @@
+"""Why the native backend's C rollouts scale worse with threads than raw ``mujoco.rollout``: the same
+controls through ``mujoco.rollout`` in several variants, each at several thread counts, all in
+alternating rounds of one process.
+
+Variants:
+  plain         the plain scene (no sensors), outputs allocated by each call (what ``nsmbs bench`` calls raw);
+  plain-reuse   the plain scene, output arrays allocated once and reused (no fresh pages to fault in);
+  sensor        the scene with the record's sensors, outputs allocated by each call;
+  sensor-reuse  the sensor scene, output arrays reused;
+  sensor-pool   the sensor scene, output arrays reused and a thread pool kept across calls;
+  evaluator     what the native backend runs (``NativeEvaluator.rollout``: the sensor scene, the
+                sensors written by the C threads straight into a fresh array).
+
+Each row: median seconds, speed-up over the same variant on one thread, and the median ratio to
+``plain`` at the same thread count (above 1 is faster than raw).
+
+    python benchmarks/native_threads.py kuka_iiwa14/cube --batch 64 --threads 1 2 4 8 --repeats 5
+"""
+import argparse
+import statistics
+
+import mujoco
+import numpy as np
+from mujoco import rollout as mj_rollout
+
+from nsmbs_jax.bench import alternating, pair_ratio
+from nsmbs_jax.evaluate import make_evaluator
+
+VARIANTS = ("plain", "plain-reuse", "sensor", "sensor-reuse", "sensor-pool", "evaluator")
+
+
+def timers(ctrl, threads, scene_key):
+    ev = make_evaluator(*scene_key.split("/"), "native", threads=threads)
+    B, N, _ = ctrl.shape
+    init = np.repeat(ev._native.initial_state[None], B, 0)
+    warm = np.zeros((B, ev.scene.model.nv))
+    out = {}
+    for name in VARIANTS[:-1]:
+        model = ev.scene.model if name.startswith("plain") else ev._native.model
+        data = [mujoco.MjData(model) for _ in range(threads)]
+        kw = {}
+        if name.endswith(("reuse", "pool")):
+            nstate = mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_FULLPHYSICS)
+            kw = dict(state=np.zeros((B, N, nstate)), sensordata=np.zeros((B, N, model.nsensordata)))
+        # a thread pool of its own for "pool", kept across calls (rollout()'s persistent_pool is one
+        # global pool, restarted whenever the thread count changes, as it does from row to row here)
+        run = mj_rollout.Rollout(nthread=threads if threads > 1 else 0).rollout if name.endswith("pool") else mj_rollout.rollout
+        out[name] = (lambda model=model, data=data, kw=kw, run=run:
+                     run(model, data, init, ctrl, initial_warmstart=warm, **kw))
+    out["evaluator"] = lambda: ev._native.rollout(ctrl)
+    return out
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("scene")
+    p.add_argument("--batch", type=int, default=64)
+    p.add_argument("--threads", type=int, nargs="+", default=[1, 2])
+    p.add_argument("--repeats", type=int, default=5)
+    a = p.parse_args()
+    ev = make_evaluator(*a.scene.split("/"), "native", threads=1)
+    g = np.random.default_rng(0).uniform(-1, 1, (a.batch, ev.genome_size))
+    ctrl = np.ascontiguousarray(np.asarray(ev.controls(g)[0]), dtype=np.float64)
+    print(f"{a.scene}: batch {a.batch}, {ctrl.shape[1]} steps, nsensordata {ev._native.model.nsensordata}, "
+          f"nstate {mujoco.mj_stateSize(ev.scene.model, mujoco.mjtState.mjSTATE_FULLPHYSICS)}", flush=True)
+    fns = {th: timers(ctrl, th, a.scene) for th in a.threads}
+    flat = [(th, name) for th in a.threads for name in VARIANTS]
+    for f in fns.values():  # one call each first: thread pools, first-touch of reused buffers
+        for fn in f.values():
+            fn()
+    times = dict(zip(flat, alternating([fns[th][name] for th, name in flat], a.repeats)))
+    one = a.threads[0]
+    print(f"| variant | threads | s | speed-up over {one} thread(s) | ratio to plain |\n|---|---|---|---|---|")
+    for th, name in flat:
+        t = times[th, name]
+        print(f"| {name} | {th} | {statistics.median(t):.3f} | {pair_ratio(times[one, name], t):.2f} | "
+              f"{pair_ratio(times[th, 'plain'], t):.3f} |", flush=True)
+
+
+if __name__ == "__main__":
+    main()
