@@ -159,8 +159,9 @@ def test_search_flags_win_over_a_config_file(tmp_path):
     with pytest.raises(InputError, match=r"archive_add .* must be in \[0, lam=5\], got 10"):
         _run_config(p.parse_args(["run", "--lam", "5"]))
     f.write_text('search = 3\n')
-    with pytest.raises(InputError, match="search must be a table"):
-        _run_config(p.parse_args(["run", "--config", str(f)]))
+    for flags in ([], ["--lam", "20"]):
+        with pytest.raises(InputError, match="search must be a table"):
+            _run_config(p.parse_args(["run", "--config", str(f)] + flags))
 
 
 def test_readme_commands_match_ci():

@@ -139,6 +139,6 @@ class RunConfig:
             raise InputError(f"malformed config file {path}: expected a table of RunConfig fields")
         d.update({k: v for k, v in overrides.items() if v is not None})
         search = {k: v for k, v in (search or {}).items() if v is not None}
-        if search:
+        if search and isinstance(d.get("search") or {}, dict):  # (a malformed one is from_dict's error)
             d["search"] = {**(d.get("search") or {}), **search}
         return cls.from_dict(d)
