@@ -23,7 +23,7 @@ import mujoco
 import numpy as np
 from mujoco import rollout as mj_rollout
 
-from nsmbs_jax.bench import alternating, pair_ratio
+from nsmbs_jax.bench import alternating, pair_ratio, raw_rollout
 from nsmbs_jax.evaluate import make_evaluator
 
 VARIANTS = ("plain", "plain-reuse", "sensor", "sensor-reuse", "sensor-pool", "evaluator")
@@ -33,20 +33,18 @@ def timers(ctrl, threads, scene_key):
     ev = make_evaluator(*scene_key.split("/"), "native", threads=threads)
     B, N, _ = ctrl.shape
     init = np.repeat(ev._native.initial_state[None], B, 0)
-    warm = np.zeros((B, ev.scene.model.nv))
     out = {}
     for name in VARIANTS[:-1]:
         model = ev.scene.model if name.startswith("plain") else ev._native.model
-        data = [mujoco.MjData(model) for _ in range(threads)]
         kw = {}
         if name.endswith(("reuse", "pool")):
             nstate = mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_FULLPHYSICS)
             kw = dict(state=np.zeros((B, N, nstate)), sensordata=np.zeros((B, N, model.nsensordata)))
         # a thread pool of its own for "pool", kept across calls (rollout()'s persistent_pool is one
         # global pool, restarted whenever the thread count changes, as it does from row to row here)
-        run = mj_rollout.Rollout(nthread=threads if threads > 1 else 0).rollout if name.endswith("pool") else mj_rollout.rollout
-        out[name] = (lambda model=model, data=data, kw=kw, run=run:
-                     run(model, data, init, ctrl, initial_warmstart=warm, **kw))
+        if name.endswith("pool"):
+            kw["run"] = mj_rollout.Rollout(nthread=threads if threads > 1 else 0).rollout
+        out[name] = raw_rollout(model, init, ctrl, threads, **kw)
     out["evaluator"] = lambda: ev._native.rollout(ctrl)
     return out
 

@@ -10,11 +10,9 @@ import argparse
 import statistics
 
 import jax
-import mujoco
 import numpy as np
-from mujoco import rollout as mj_rollout
 
-from nsmbs_jax.bench import alternating, pair_ratio
+from nsmbs_jax.bench import alternating, pair_ratio, raw_rollout
 from nsmbs_jax.evaluate import make_evaluator
 
 
@@ -26,8 +24,7 @@ def split(scene_key, batch, repeats, threads=1):
     init = np.repeat(ev._native.initial_state[None], batch, 0)
 
     def raw(model):
-        data = [mujoco.MjData(model) for _ in range(threads)]
-        return lambda: mj_rollout.rollout(model, data, init, ctrl, initial_warmstart=np.zeros((batch, model.nv)))
+        return raw_rollout(model, init, ctrl, threads)
 
     ev(g)  # warm the jitted control/outcome functions
     sd = raw(ev._native.model)()[1]

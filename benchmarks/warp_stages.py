@@ -32,16 +32,12 @@ import warp as wp
 from nsmbs_jax.bench import alternating
 from nsmbs_jax.evaluate import make_evaluator
 from nsmbs_jax.rollout.warp_backend import CONTACTS_PER_WORLD, constraint_budget
-
-
-@wp.kernel
-def set_ctrl(u: wp.array3d(dtype=float), t: wp.array(dtype=int), ctrl: wp.array2d(dtype=float)):
-    w, j = wp.tid()
-    ctrl[w, j] = u[w, t[0], j]
+from nsmbs_jax.rollout.warp_raw import set_ctrl
 
 
 @wp.kernel
 def tick(t: wp.array(dtype=int), n: int):
+    """The step index, wrapping at the episode's end (replays outlast one episode)."""
     t[0] = (t[0] + 1) % n
 
 

@@ -46,10 +46,20 @@ def pair_ratio(a, b):
     return statistics.median(x / y for x, y in zip(a, b))
 
 
-def bench_native(scene_key, batch, threads, repeats, steps=None):
-    import jax.numpy as jnp
+def raw_rollout(model, init, ctrl, threads=1, **kw):
+    """A callable that runs ``ctrl [B, N, nu]`` from the states ``init [B, nstate]`` through raw
+    ``mujoco.rollout`` on ``threads`` threads (its own MjData each), nothing of ours around it;
+    ``kw`` go to ``mujoco.rollout.rollout`` (output arrays, a pool's ``rollout`` as ``run=``)."""
     import mujoco
     from mujoco import rollout as mj_rollout
+    data = [mujoco.MjData(model) for _ in range(threads)]
+    run = kw.pop("run", mj_rollout.rollout)
+    warm = np.zeros((ctrl.shape[0], model.nv))
+    return lambda: run(model, data, init, ctrl, initial_warmstart=warm, **kw)
+
+
+def bench_native(scene_key, batch, threads, repeats, steps=None):
+    import jax.numpy as jnp
 
     from nsmbs_jax.evaluate import make_evaluator
     r, o = scene_key.split("/")
@@ -61,13 +71,10 @@ def bench_native(scene_key, batch, threads, repeats, steps=None):
     if steps:
         ctrl = ctrl[:, :steps]
     N = ctrl.shape[1]
-    raw_model = ev.scene.model  # the plain scene: no sensors
-    raw_datas = [mujoco.MjData(raw_model) for _ in range(threads)]
     init = np.repeat(ev._native.initial_state[None], batch, 0)  # sensors add no state: same start for both
     ev(g[:2])  # warm the jitted control/outcome functions
-    raw, ours = alternating([
-        lambda: mj_rollout.rollout(raw_model, raw_datas, init, ctrl, initial_warmstart=np.zeros((batch, raw_model.nv))),
-        lambda: ev._native.run(ctrl) if steps else ev(g)], repeats)
+    raw, ours = alternating([raw_rollout(ev.scene.model, init, ctrl, threads),  # the plain scene: no sensors
+                             lambda: ev._native.run(ctrl) if steps else ev(g)], repeats)
     t_o, t_r = statistics.median(ours), statistics.median(raw)
     return {"scene": scene_key, "backend": "native", "batch": batch, "threads": threads, "device": _device(),
             "steps": N, "evals_per_s": batch / t_o, "steps_per_s": batch * N / t_o, "raw_steps_per_s": batch * N / t_r,
