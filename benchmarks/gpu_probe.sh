@@ -27,6 +27,9 @@
 #       chunks the 100-seed generation at each chunk size in $CHUNKS (5000 children: one chunk, or two)
 #       stages where a raw MuJoCo Warp step's time goes (benchmarks/warp_stages.py): one graph per stage and
 #             per option variant at $SBATCHES (default 512 4096), kernels a stage launches, contact counts
+#       unroll the warp rollout's scan unrolled (NSMBS_WARP_UNROLL) at each k in $UNROLLS: the rollout
+#             alone at 500 worlds (search_split.py --only rollout, whole episodes), then the 10-seed
+#             generation at the fastest k and at 1
 #       cputhreads the native backend's C rollouts at $CTHREADS threads on the host's CPU
 #             (benchmarks/native_threads.py): plain vs sensor model, fresh vs reused outputs, thread pool
 #       setup only the installs (and keeping .wpa's part for the next call)
@@ -161,6 +164,21 @@ print(min(r, key=lambda x: x['ms_per_step'])['step_io'] if r else '')" 2>/dev/nu
       --rounds ${ROUNDS:-3} 2>&1 | grep '^{\|rror' | tee -a "$OUT/stages.jsonl"
     keep_kernels
     ;;
+  unroll)
+    for u in ${UNROLLS:-1 4 2 8}; do
+      NSMBS_WARP_UNROLL=$u timeout ${UNROLL_TIMEOUT:-100} python3 benchmarks/search_split.py --backend warp --seeds 10 \
+        --repeats ${REPEATS:-3} --only rollout 2>&1 | grep '^{\|rror' | tee -a "$OUT/unroll.jsonl"
+    done
+    best=$(python3 -c "
+import json
+r = [json.loads(l) for l in open('$OUT/unroll.jsonl') if l.startswith('{')]
+print(min(r, key=lambda x: x['rollout_s'])['warp_unroll'] if r else 1)")
+    echo "fastest unroll: $best" | tee -a "$OUT/bench.log"
+    for u in $(echo "$best 1" | tr ' ' '\n' | sort -u); do
+      NSMBS_WARP_UNROLL=$u timeout ${UNROLL_TIMEOUT:-100} python3 benchmarks/search_split.py --backend warp --seeds 10 \
+        --repeats ${REPEATS:-3} --scan 3 --only generation scan 2>&1 | grep '^{\|rror' | tee -a "$OUT/unroll_search.jsonl"
+    done
+    ;;
   cputhreads)
     JAX_PLATFORMS=cpu timeout ${CT_TIMEOUT:-400} python3 benchmarks/native_threads.py kuka_iiwa14/cube --batch ${CBATCH:-64} \
       --threads ${CTHREADS:-1 2 4 8} --repeats ${REPEATS:-5} 2>&1 | grep -v -i warning | tee -a "$OUT/cputhreads.md"
@@ -168,6 +186,6 @@ print(min(r, key=lambda x: x['ms_per_step'])['step_io'] if r else '')" 2>/dev/nu
   setup)
     ;;
   *)
-    echo "unknown mode $1 (mjx, warp, wphys, wgraph, wcause, split, cli, chunks, stages, cputhreads, setup)"; exit 2
+    echo "unknown mode $1 (mjx, warp, wphys, wgraph, wcause, split, cli, chunks, stages, unroll, cputhreads, setup)"; exit 2
     ;;
 esac

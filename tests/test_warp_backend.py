@@ -48,7 +48,9 @@ def test_contact_overflow_makes_the_episode_unstable():
 def test_step_io_copies_change_no_result(monkeypatch):
     """The step's control and sensor row pass through a computed buffer (``+ 0.0 * time``) so that, on a
     GPU, MuJoCo Warp's FFI call sees the same addresses every step and MJX replays one CUDA graph
-    instead of capturing one per step (RESULTS.md, session 10). The copies must not change a value."""
+    instead of capturing one per step (RESULTS.md, session 10). The copies must not change a value, and
+    neither may unrolling the scan (``NSMBS_WARP_UNROLL``); bad unrolls get the one-line error."""
+    from nsmbs_jax.errors import InputError
     ev = evaluator("kuka_iiwa14", "cube", "native")
     ctrl, _ = ev._controls(jnp.asarray(fixture_genomes("kuka_iiwa14/cube")))
     ctrl = ctrl[:, :30]
@@ -58,10 +60,18 @@ def test_step_io_copies_change_no_result(monkeypatch):
     monkeypatch.setenv("NSMBS_WARP_STEP_IO", "none")
     sliced = jax.jit(build(ev.scene, 2))(ctrl)
     assert np.asarray(copied.touch).any() or np.asarray(copied.obj_table).all()  # a real episode, not zeros
-    for a, b, name in zip(copied, sliced, copied._fields):
-        np.testing.assert_array_equal(np.asarray(a), np.asarray(b), err_msg=name)
+    monkeypatch.delenv("NSMBS_WARP_STEP_IO")
+    monkeypatch.setenv("NSMBS_WARP_UNROLL", "4")  # 30 steps: 7 iterations of 4 and a remainder of 2
+    unrolled = jax.jit(build(ev.scene, 2))(ctrl)
+    for other in (sliced, unrolled):
+        for a, b, name in zip(copied, other, copied._fields):
+            np.testing.assert_array_equal(np.asarray(a), np.asarray(b), err_msg=name)
+    for bad in ("0", "two"):
+        monkeypatch.setenv("NSMBS_WARP_UNROLL", bad)
+        with pytest.raises(InputError, match=f"NSMBS_WARP_UNROLL={bad} is not a whole number"):
+            build(ev.scene, 2)
+    monkeypatch.delenv("NSMBS_WARP_UNROLL")
     monkeypatch.setenv("NSMBS_WARP_STEP_IO", "both")
-    from nsmbs_jax.errors import InputError
     with pytest.raises(InputError, match="NSMBS_WARP_STEP_IO=both is not one of inout, in, out, none"):
         build(ev.scene, 2)
 

@@ -90,6 +90,22 @@ def step_io() -> str:
     return io
 
 
+def scan_unroll() -> int:
+    """Steps per iteration of the rollout's ``lax.scan`` (``NSMBS_WARP_UNROLL``, default 1). Unrolling
+    changes no value; on a GPU each iteration of XLA's while loop may cost a host round trip for its
+    condition, which ``k`` steps an iteration pay once. Each unrolled step is its own FFI call site
+    with its own cached CUDA graph (MJX's cache keeps 32 per site)."""
+    raw = os.environ.get("NSMBS_WARP_UNROLL", "1")
+    try:
+        k = int(raw)
+    except ValueError:
+        k = 0
+    if not 1 <= k <= 64:
+        from ..errors import InputError
+        raise InputError(f"NSMBS_WARP_UNROLL={raw} is not a whole number of steps from 1 to 64")
+    return k
+
+
 def graph_cache_sizes() -> list[int]:
     """CUDA graphs cached by each of MJX's MuJoCo Warp FFI calls made so far in this process (all 0 on
     the CPU). In the ``WARP`` graph mode a call keeps at most 32, keyed by its buffers' addresses, so a
@@ -149,8 +165,9 @@ def make_batch_rollout(scene, nworld: int, contacts: int = CONTACTS_PER_WORLD):
     # pointer into the stacked array, at a new address every step; MJX's WARP graph mode keys its
     # CUDA graphs by buffer address, so it captured a new graph at every step: 19.7 ms a step against
     # 0.68 ms at 512 worlds on an H100 (benchmarks/warp_graph_probe.py, RESULTS.md session 10).
-    # NSMBS_WARP_STEP_IO=in|out|none keeps only one side or neither (for that probe).
-    io = step_io()
+    # NSMBS_WARP_STEP_IO=in|out|none keeps only one side or neither (for that probe). NSMBS_WARP_UNROLL
+    # sets the scan's unroll (scan_unroll).
+    io, unroll = step_io(), scan_unroll()
 
     def one(ctrl):
         def step(d, u):
@@ -161,7 +178,7 @@ def make_batch_rollout(scene, nworld: int, contacts: int = CONTACTS_PER_WORLD):
             if "out" in io:
                 sd = sd + 0.0 * d.time
             return d, (sd, (d._impl.overflow & real) != 0)
-        _, out = jax.lax.scan(step, d0, ctrl)
+        _, out = jax.lax.scan(step, d0, ctrl, unroll=unroll)
         return out
 
     def rollout(ctrl) -> Record:
