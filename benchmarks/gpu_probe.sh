@@ -29,7 +29,7 @@
 #             per option variant at $SBATCHES (default 512 4096), kernels a stage launches, contact counts
 #       unroll the warp rollout's scan unrolled (NSMBS_WARP_UNROLL) at each k in $UNROLLS: the rollout
 #             alone at 500 worlds (search_split.py --only rollout, whole episodes), then the 10-seed
-#             generation at the fastest k and at 1
+#             generation at the fastest k and at 1 (not with UNROLL_SEARCH=0)
 #       cputhreads the native backend's C rollouts at $CTHREADS threads on the host's CPU
 #             (benchmarks/native_threads.py): plain vs sensor model, fresh vs reused outputs, thread pool
 #       setup only the installs (and keeping .wpa's part for the next call)
@@ -174,6 +174,7 @@ import json
 r = [json.loads(l) for l in open('$OUT/unroll.jsonl') if l.startswith('{')]
 print(min(r, key=lambda x: x['rollout_s'])['warp_unroll'] if r else 1)")
     echo "fastest unroll: $best" | tee -a "$OUT/bench.log"
+    [ "${UNROLL_SEARCH:-1}" = 0 ] && exit 0
     for u in $(echo "$best 1" | tr ' ' '\n' | sort -u); do
       NSMBS_WARP_UNROLL=$u timeout ${UNROLL_TIMEOUT:-100} python3 benchmarks/search_split.py --backend warp --seeds 10 \
         --repeats ${REPEATS:-3} --scan 3 --only generation scan 2>&1 | grep '^{\|rror' | tee -a "$OUT/unroll_search.jsonl"
