@@ -66,7 +66,7 @@ def test_step_io_copies_change_no_result(monkeypatch):
     for other in (sliced, unrolled):
         for a, b, name in zip(copied, other, copied._fields):
             np.testing.assert_array_equal(np.asarray(a), np.asarray(b), err_msg=name)
-    for bad in ("0", "two"):
+    for bad in ("0", "two", "17"):
         monkeypatch.setenv("NSMBS_WARP_UNROLL", bad)
         with pytest.raises(InputError, match=f"NSMBS_WARP_UNROLL={bad} is not a whole number"):
             build(ev.scene, 2)

@@ -93,16 +93,17 @@ def step_io() -> str:
 def scan_unroll() -> int:
     """Steps per iteration of the rollout's ``lax.scan`` (``NSMBS_WARP_UNROLL``, default 1). Unrolling
     changes no value; on a GPU each iteration of XLA's while loop may cost a host round trip for its
-    condition, which ``k`` steps an iteration pay once. Each unrolled step is its own FFI call site
-    with its own cached CUDA graph (MJX's cache keeps 32 per site)."""
+    condition, which ``k`` steps an iteration pay once. The ``k`` steps of an iteration hand MuJoCo
+    Warp ``k`` sets of buffers, so MJX's graph cache (32 graphs per FFI callable, keyed by buffer
+    addresses) holds ``k`` graphs instead of one: ``k`` is capped at 16 to stay well inside it."""
     raw = os.environ.get("NSMBS_WARP_UNROLL", "1")
     try:
         k = int(raw)
     except ValueError:
         k = 0
-    if not 1 <= k <= 64:
+    if not 1 <= k <= 16:
         from ..errors import InputError
-        raise InputError(f"NSMBS_WARP_UNROLL={raw} is not a whole number of steps from 1 to 64")
+        raise InputError(f"NSMBS_WARP_UNROLL={raw} is not a whole number of steps from 1 to 16")
     return k
 
 
