@@ -165,20 +165,17 @@ print(min(r, key=lambda x: x['ms_per_step'])['step_io'] if r else '')" 2>/dev/nu
     keep_kernels
     ;;
   unroll)
-    for u in ${UNROLLS:-1 4 2 8}; do
-      NSMBS_WARP_UNROLL=$u timeout ${UNROLL_TIMEOUT:-100} python3 benchmarks/search_split.py --backend warp --seeds 10 \
-        --repeats ${REPEATS:-3} --only rollout 2>&1 | grep '^{\|rror' | tee -a "$OUT/unroll.jsonl"
-    done
+    # split_at K FILE ARGS...: the 10-seed search_split.py at unroll K, its rows appended to $OUT/FILE
+    split_at() { NSMBS_WARP_UNROLL=$1 timeout ${UNROLL_TIMEOUT:-100} python3 benchmarks/search_split.py --backend warp \
+      --seeds 10 --repeats ${REPEATS:-3} "${@:3}" 2>&1 | grep '^{\|rror' | tee -a "$OUT/$2"; }
+    for u in ${UNROLLS:-1 4 2 8}; do split_at $u unroll.jsonl --only rollout; done
     best=$(python3 -c "
 import json
 r = [json.loads(l) for l in open('$OUT/unroll.jsonl') if l.startswith('{')]
 print(min(r, key=lambda x: x['rollout_s'])['warp_unroll'] if r else 1)")
     echo "fastest unroll: $best" | tee -a "$OUT/bench.log"
     [ "${UNROLL_SEARCH:-1}" = 0 ] && exit 0
-    for u in $(echo "$best 1" | tr ' ' '\n' | sort -u); do
-      NSMBS_WARP_UNROLL=$u timeout ${UNROLL_TIMEOUT:-100} python3 benchmarks/search_split.py --backend warp --seeds 10 \
-        --repeats ${REPEATS:-3} --scan 3 --only generation scan 2>&1 | grep '^{\|rror' | tee -a "$OUT/unroll_search.jsonl"
-    done
+    for u in $(echo "$best 1" | tr ' ' '\n' | sort -u); do split_at $u unroll_search.jsonl --scan 3 --only generation scan; done
     ;;
   cputhreads)
     JAX_PLATFORMS=cpu timeout ${CT_TIMEOUT:-400} python3 benchmarks/native_threads.py kuka_iiwa14/cube --batch ${CBATCH:-64} \
