@@ -130,8 +130,12 @@ def test_resume_extends_generations(reference, tmp_path):
 
 @pytest.mark.timeout(900)
 def test_mjx_resume_is_exact(tmp_path):
+    """Interrupted after generation 1 and resumed, an MJX run ends as the uninterrupted one does. A
+    small population and the sphere (MJX's box-box collision is its costliest) cut this compile-bound
+    test from 398 s (cube, mu 12) to 321 s on a 2-core machine with an empty compile cache."""
     a, b = str(tmp_path / "a"), str(tmp_path / "b")
-    cfg = small("mjx", seeds=1, generations=2, checkpoint_every=1, object="cube")
+    cfg = small("mjx", seeds=1, generations=2, checkpoint_every=1, object="sphere",
+                search=SearchConfig(mu=6, lam=3, k=2, archive_size=20, archive_add=1))
     run(cfg, a, progress=False)
     run(cfg, b, progress=False, stop_after=1)
     s = run(None, b, resume=True, progress=False)

@@ -113,8 +113,10 @@ def test_archive_never_exceeds_capacity(cap, n_add, seed):
         assert (np.asarray(a.desc)[filled][:, 0] == i + 1).sum() >= min(n_add, cap) - (n_add - len(set(range(n_add)))) - (n_add if rows > cap else 0)
 
 
+# Shapes come from a few sizes, edges included: every new shape recompiles the operators op by op,
+# which made 30 free-shaped examples take 90 s on CI's 2 cores.
 @settings(max_examples=30, deadline=None)
-@given(st.integers(0, 2**31 - 1), st.integers(2, 30), st.integers(1, 25))
+@given(st.integers(0, 2**31 - 1), st.sampled_from([2, 3, 8, 30]), st.sampled_from([1, 2, 3, 25]))
 def test_operators_stay_in_bounds(seed, n, g):
     key = jax.random.PRNGKey(seed)
     x = jax.random.uniform(key, (n, g), minval=-1, maxval=1)
