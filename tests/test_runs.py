@@ -4,11 +4,12 @@ import json
 import os
 import shutil
 
+import jax
 import numpy as np
 import pytest
 
 from nsmbs_jax.errors import InputError
-from nsmbs_jax.runs import RunConfig, run
+from nsmbs_jax.runs import RunConfig, checkpoint, run
 from nsmbs_jax.runs.repertoire import load_repertoire
 from nsmbs_jax.scenes import ROBOTS
 from nsmbs_jax.search import SearchConfig
@@ -22,11 +23,16 @@ def small(backend="native", **kw):
 
 
 def contents(d):
+    """Summary, metrics, repertoire and the newest checkpoint's tree (search state and host counts).
+    The state matters: a short run that finds no grasp has an empty repertoire and metrics that
+    only count evaluations, which a resume from the wrong state would still match."""
     with open(os.path.join(d, "summary.json")) as fh:
         s = json.load(fh)
     with open(os.path.join(d, "metrics.jsonl")) as fh:
         m = fh.read()
-    return s, m, load_repertoire(os.path.join(d, "repertoire.npz"))
+    ck = os.path.join(d, "checkpoints")
+    last = os.path.abspath(os.path.join(ck, f"{checkpoint.available(ck)[-1]:07d}"))
+    return s, m, load_repertoire(os.path.join(d, "repertoire.npz")), checkpoint._ckpt().restore(last)
 
 
 def same(a, b):
@@ -34,6 +40,10 @@ def same(a, b):
     assert a[1] == b[1]
     for k in a[2]:
         np.testing.assert_array_equal(a[2][k], b[2][k])
+    sa, sb = jax.tree_util.tree_leaves_with_path(a[3]), jax.tree_util.tree_leaves_with_path(b[3])
+    assert [p for p, _ in sa] == [p for p, _ in sb]
+    for (p, x), (_, y) in zip(sa, sb):
+        np.testing.assert_array_equal(x, y, err_msg=jax.tree_util.keystr(p))
 
 
 @pytest.fixture(scope="module")
