@@ -31,8 +31,7 @@ def contents(d):
     with open(os.path.join(d, "metrics.jsonl")) as fh:
         m = fh.read()
     ck = os.path.join(d, "checkpoints")
-    last = os.path.abspath(os.path.join(ck, f"{checkpoint.available(ck)[-1]:07d}"))
-    return s, m, load_repertoire(os.path.join(d, "repertoire.npz")), checkpoint._ckpt().restore(last)
+    return s, m, load_repertoire(os.path.join(d, "repertoire.npz")), checkpoint.load(ck, checkpoint.available(ck)[-1])
 
 
 def same(a, b):

@@ -20,18 +20,23 @@ def _ckpt():
     return ocp.StandardCheckpointer()
 
 
+def path(folder: str, generation: int) -> str:
+    """The folder of ``generation``'s checkpoint (absolute: orbax wants it so)."""
+    return os.path.abspath(os.path.join(folder, f"{generation:07d}"))
+
+
 def save(folder: str, generation: int, tree) -> None:
-    path = os.path.join(folder, f"{generation:07d}")
-    tmp = path + ".partial"
+    final = path(folder, generation)
+    tmp = final + ".partial"
     shutil.rmtree(tmp, ignore_errors=True)
     c = _ckpt()
-    c.save(os.path.abspath(tmp), jax.tree.map(np.asarray, tree))
+    c.save(tmp, jax.tree.map(np.asarray, tree))
     c.wait_until_finished()
-    shutil.rmtree(path, ignore_errors=True)
-    os.replace(tmp, path)
+    shutil.rmtree(final, ignore_errors=True)
+    os.replace(tmp, final)
     gens = sorted(available(folder))
     for g in gens[:-KEEP]:
-        shutil.rmtree(os.path.join(folder, f"{g:07d}"), ignore_errors=True)
+        shutil.rmtree(path(folder, g), ignore_errors=True)
 
 
 def available(folder: str) -> list[int]:
@@ -43,12 +48,18 @@ def available(folder: str) -> list[int]:
 def restore_latest(folder: str, template):
     """(generation, tree) of the newest checkpoint that restores against ``template``; (None, None) if none."""
     for g in reversed(available(folder)):
-        path = os.path.abspath(os.path.join(folder, f"{g:07d}"))
+        p = path(folder, g)
         try:
-            tree = _ckpt().restore(path, target=jax.tree.map(lambda x: np.zeros(x.shape, x.dtype), template))
+            tree = _ckpt().restore(p, target=jax.tree.map(lambda x: np.zeros(x.shape, x.dtype), template))
             return g, tree
         except Exception as exc:
             msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-            print(f"nsmbs: checkpoint {path} is corrupt or partial ({msg[:120]}); falling back to the previous one",
+            print(f"nsmbs: checkpoint {p} is corrupt or partial ({msg[:120]}); falling back to the previous one",
                   file=sys.stderr)
     return None, None
+
+
+def load(folder: str, generation: int):
+    """``generation``'s checkpoint as saved (nested dicts of NumPy arrays), with no template: for
+    reading a run's state outside a resume."""
+    return _ckpt().restore(path(folder, generation))
