@@ -4,8 +4,9 @@ each variant, on the native backend (MuJoCo's C solver, the same physics the GPU
 
     python benchmarks/solver_fidelity.py --variant 6/6 --variant 4/10 --variant dt0.01
 
-A variant is ``ITER/LS`` (solver and line-search iterations), ``dtSECONDS`` (timestep) or both
-joined with ``+`` (``dt0.01+6/6``). For each fixture it prints whether success/failure of both
+A variant is ``ITER/LS`` (solver and line-search iterations), ``dtSECONDS`` (timestep), ``awake``
+(MuJoCo's sleeping off; the reference has it on, as every CPU scene does) or several joined with
+``+`` (``dt0.01+6/6``). For each fixture it prints whether success/failure of both
 genomes is the reference's and how far the object's final position (b1) moved; the last line counts
 the good grasps each variant keeps. A variant that loses good grasps changes what the search finds.
 """
@@ -25,6 +26,8 @@ def parse_variant(text):
     for part in text.split("+"):
         if part.startswith("dt"):
             kw["timestep"] = float(part[2:])
+        elif part == "awake":
+            kw["sleep"] = False
         else:
             it, ls = part.split("/")
             kw.update(iterations=int(it), ls_iterations=int(ls))
@@ -33,7 +36,7 @@ def parse_variant(text):
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--variant", action="append", required=True, help="ITER/LS, dtSECONDS, or both joined by +")
+    p.add_argument("--variant", action="append", required=True, help="ITER/LS, dtSECONDS, awake, or several joined by +")
     p.add_argument("--threads", type=int, default=2)
     a = p.parse_args(argv)
     import nsmbs_jax  # noqa: F401

@@ -19,7 +19,6 @@ too, slowly. No ``from __future__ import annotations``: Warp reads the kernels' 
 """
 import argparse
 import contextlib
-import copy
 import json
 import statistics
 import time
@@ -31,6 +30,7 @@ import warp as wp
 
 from nsmbs_jax.bench import alternating
 from nsmbs_jax.evaluate import make_evaluator
+from nsmbs_jax.scenes import awake
 from nsmbs_jax.rollout.warp_backend import CONTACTS_PER_WORLD, constraint_budget
 from nsmbs_jax.rollout.warp_raw import set_ctrl
 
@@ -71,6 +71,7 @@ def _variants(base):
         "solver 6/6": (mj(iterations=6, ls_iterations=6), None),
         f"ccd iterations {base.opt.ccd_iterations // 4}": (mj(ccd_iterations=max(1, base.opt.ccd_iterations // 4)), None),
         "Euler integrator": (mj(integrator=mujoco.mjtIntegrator.mjINT_EULER), None),
+        "sleeping on (as on the CPU)": (mj(enableflags=base.opt.enableflags | int(mujoco.mjtEnableBit.mjENBL_SLEEP)), None),
         "no graph conditionals": (None, w(graph_conditional=False)),
         "SAP broadphase": (None, w(broadphase=mjw.BroadphaseType.SAP_TILE)),
         "no qacc_smooth (experimental)": (None, w(run_qacc_smooth=False)),
@@ -102,7 +103,7 @@ class World:
     """B worlds of one model variant, stepped ``settle`` steps into the episode."""
 
     def __init__(self, scene, ctrl, before=None, after=None, settle=300, model=None):
-        m = copy.deepcopy(model or scene.model)
+        m = awake(model or scene.model)  # a copy, sleeping off as in the warp backend
         if before:
             before(m)
         B, N, nu = ctrl.shape

@@ -58,12 +58,14 @@ def raw_rollout(model, init, ctrl, threads=1, **kw):
     return lambda: run(model, data, init, ctrl, initial_warmstart=warm, **kw)
 
 
-def bench_native(scene_key, batch, threads, repeats, steps=None):
+def bench_native(scene_key, batch, threads, repeats, steps=None, sleep=True):
+    """Native evaluations/s at one batch size and thread count, with raw ``mujoco.rollout`` on the same
+    scene model (``sleep``: MuJoCo's sleeping, on both) interleaved, and the ratio."""
     import jax.numpy as jnp
 
     from nsmbs_jax.evaluate import make_evaluator
     r, o = scene_key.split("/")
-    ev = make_evaluator(r, o, "native", threads=threads)
+    ev = make_evaluator(r, o, "native", threads=threads, options=_options(sleep=sleep))
     rng = np.random.default_rng(0)
     g = rng.uniform(-1, 1, (batch, ev.genome_size))
     ctrl, _ = ev._controls(jnp.asarray(g))
@@ -77,13 +79,13 @@ def bench_native(scene_key, batch, threads, repeats, steps=None):
                              lambda: ev._native.run(ctrl) if steps else ev(g)], repeats)
     t_o, t_r = statistics.median(ours), statistics.median(raw)
     return {"scene": scene_key, "backend": "native", "batch": batch, "threads": threads, "device": _device(),
-            "steps": N, "evals_per_s": batch / t_o, "steps_per_s": batch * N / t_o, "raw_steps_per_s": batch * N / t_r,
+            "sleep": sleep, "steps": N, "evals_per_s": batch / t_o, "steps_per_s": batch * N / t_o, "raw_steps_per_s": batch * N / t_r,
             "ratio_to_raw": pair_ratio(raw, ours), "compile_s": 0.0, "evals_per_s_per_thread": batch / t_o / threads}
 
 
-def _options(iterations=None, ls_iterations=None, timestep=None):
+def _options(iterations=None, ls_iterations=None, timestep=None, sleep=True):
     from nsmbs_jax.scenes import SceneOptions
-    kw = {}
+    kw = {"sleep": sleep}
     if iterations:
         kw.update(iterations=iterations, ls_iterations=ls_iterations)
     if timestep:
@@ -132,14 +134,14 @@ def bench_mjx(scene_key, batch, repeats, iterations=None, ls_iterations=None, ti
 
 
 def bench_search(scene_key, backend, generations, seeds, threads=None, iterations=None, ls_iterations=None,
-                 timestep=None):
+                 timestep=None, sleep=True):
     """Wall time of ``generations`` NSMBS generations at paper sizes and the share outside physics."""
     import jax
 
     from nsmbs_jax.evaluate import JITTABLE, make_evaluator
     from nsmbs_jax.search import SearchConfig, make_search
     r, o = scene_key.split("/")
-    opts = _options(iterations, ls_iterations, timestep)
+    opts = _options(iterations, ls_iterations, timestep, sleep)
     ev = make_evaluator(r, o, backend, threads=threads, options=opts, chunk=50 * seeds if backend in JITTABLE else 64)
     s = make_search(SearchConfig(), ev)
     keys = jax.vmap(jax.random.PRNGKey)(jax.numpy.arange(seeds))
@@ -168,7 +170,7 @@ def bench_search(scene_key, backend, generations, seeds, threads=None, iteration
     per_gen = wall / generations
     row = {"scene": scene_key, "backend": backend, "seeds": seeds, "generations": generations, "device": _device(),
            "solver": f"{opts.iterations}/{opts.ls_iterations}", "timestep": opts.timestep,
-           "wall_s": wall, "per_generation_s": per_gen, "search_overhead_s": overhead,
+           **({"sleep": sleep} if backend == "native" else {}), "wall_s": wall, "per_generation_s": per_gen, "search_overhead_s": overhead,
            "search_overhead_share": overhead / per_gen, "projected_1000_s": per_gen * 1000, "startup_s": t_first,
            "evals_per_s": 50 * seeds / per_gen}
     return row | _warp_graphs(backend)
@@ -185,7 +187,7 @@ def _warp_graphs(backend):
 
 
 def markdown(rows):
-    keys = ["scene", "backend", "batch", "threads", "solver", "timestep", "evals_per_s", "steps_per_s", "raw_steps_per_s", "ratio_to_raw", "compile_s"]
+    keys = ["scene", "backend", "batch", "threads", "solver", "timestep", "sleep", "evals_per_s", "steps_per_s", "raw_steps_per_s", "ratio_to_raw", "compile_s"]
     out = ["| " + " | ".join(keys) + " |", "|" + "---|" * len(keys)]
     for r in rows:
         if "batch" not in r:
@@ -193,7 +195,7 @@ def markdown(rows):
         out.append("| " + " | ".join(_f(r.get(k)) for k in keys) + " |")
     srows = [r for r in rows if "wall_s" in r]
     if srows:
-        k2 = ["scene", "backend", "seeds", "generations", "solver", "timestep", "per_generation_s", "search_overhead_share", "projected_1000_s", "evals_per_s"]
+        k2 = ["scene", "backend", "seeds", "generations", "solver", "timestep", "sleep", "per_generation_s", "search_overhead_share", "projected_1000_s", "evals_per_s"]
         out += ["", "| " + " | ".join(k2) + " |", "|" + "---|" * len(k2)]
         out += ["| " + " | ".join(_f(r.get(k)) for k in k2) + " |" for r in srows]
     return "\n".join(out)
@@ -217,6 +219,7 @@ def main(argv=None):
     p.add_argument("--steps", type=int, default=None, help="cut episodes to this many steps (tiny runs)")
     p.add_argument("--solver", nargs=2, type=int, action="append", help="mjx/warp: solver iterations / line-search pair (repeatable; default: the scene's)")
     p.add_argument("--timestep", type=float, default=None, help="physics step in seconds (default: the scene's 0.005)")
+    p.add_argument("--no-sleep", action="store_true", help="native: MuJoCo's sleeping off (ours and raw alike)")
     p.add_argument("--search", type=int, default=0, help="also time this many NSMBS generations (paper sizes)")
     p.add_argument("--search-seeds", type=int, default=1)
     p.add_argument("--no-raw", action="store_true", help="warp: time ours alone, without raw MuJoCo Warp alongside")
@@ -239,7 +242,7 @@ def main(argv=None):
             for b in a.batches:
                 if be == "native":
                     for th in a.threads:
-                        add(bench_native(sc, b, th, a.repeats, a.steps))
+                        add(bench_native(sc, b, th, a.repeats, a.steps, sleep=not a.no_sleep))
                 else:
                     for it in solvers:
                         add(bench_mjx(sc, b, a.repeats, *it, timestep=a.timestep, backend=be, steps=a.steps,
@@ -247,7 +250,7 @@ def main(argv=None):
             if a.search:
                 for it in (solvers if be in JITTABLE else [(None, None)]):
                     add(bench_search(sc, be, a.search, a.search_seeds, threads=max(a.threads), iterations=it[0],
-                                     ls_iterations=it[1], timestep=a.timestep))
+                                     ls_iterations=it[1], timestep=a.timestep, sleep=not a.no_sleep))
     md = markdown(rows)
     print(md)
     if a.markdown:

@@ -45,6 +45,8 @@ def _run_config(args):
                 checkpoint_every=args.checkpoint_every)
     if args.solver:
         over.update(iterations=args.solver[0], ls_iterations=args.solver[1])
+    if args.no_sleep:
+        over["sleep"] = False
     if args.vary:
         over["vary"] = _parse_vary(args.vary)
     s = {k: getattr(args, k) for k in ("mu", "lam", "k", "archive_add") if getattr(args, k) is not None}
@@ -184,6 +186,8 @@ def add_commands(sub):
     s.add_argument("--checkpoint-every", type=int, dest="checkpoint_every")
     s.add_argument("--solver", nargs=2, type=int, metavar=("ITER", "LS"),
                    help="constraint solver / line-search iteration caps (default 20 10; 6 6 is faster on a GPU and kept every fixture grasp)")
+    s.add_argument("--no-sleep", action="store_true", dest="no_sleep",
+                   help="native: simulate a resting, untouched object at every step (MuJoCo's sleeping off; slower, same outcomes on the fixtures)")
     s.add_argument("--vary", action="append", metavar="NAME=V1,V2",
                    help="sweep a per-run rate (sigma, p_gene, p_crossover, k) in the same program; repeatable (grid)")
     s.add_argument("--config", help="TOML or JSON file with RunConfig fields (command-line values win)")

@@ -131,7 +131,7 @@ def test_vary_flag_builds_the_grid():
     assert RunConfig.from_dict(cfg.to_dict()) == cfg
 
 
-def test_solver_flag_sets_the_caps():
+def test_solver_and_sleep_flags_set_the_physics():
     import argparse
 
     from nsmbs_jax.cli_search import _run_config, add_commands
@@ -140,6 +140,8 @@ def test_solver_flag_sets_the_caps():
     cfg = _run_config(p.parse_args(["run", "--robot", "baxter", "--object", "mug", "--solver", "6", "6"]))
     assert (cfg.iterations, cfg.ls_iterations, cfg.robot) == (6, 6, "baxter")
     assert _run_config(p.parse_args(["run"])).iterations == 20
+    assert _run_config(p.parse_args(["run", "--no-sleep"])).sleep is False
+    assert _run_config(p.parse_args(["run"])).sleep is True
 
 
 def test_search_flags_win_over_a_config_file(tmp_path):

@@ -9,7 +9,7 @@ from hypothesis import given, settings, strategies as st
 from helpers import FIXTURES, evaluator, fixture_genomes, hold_genome
 from nsmbs_jax.errors import InputError
 from nsmbs_jax.evaluate import make_evaluator
-from nsmbs_jax.scenes import OBJECTS, ROBOTS
+from nsmbs_jax.scenes import OBJECTS, ROBOTS, SceneOptions
 
 FIX = sorted(FIXTURES)
 
@@ -23,6 +23,19 @@ def test_fixture_native(key):
     assert bool(out.valid[1]) and bool(out.touched[1]) == FIXTURES[key]["near_miss_touches"]
     if o == "mug":
         assert int(out.style[0]) > 0  # a successful mug grasp has a style
+
+
+@pytest.mark.parametrize("key", FIX)
+def test_fixture_native_same_without_sleep(key):
+    """MuJoCo's sleeping (on by default on the CPU) changes no fixture's outcome: success, validity,
+    touch, eligibility and style are the same with it off, and the object ends within 5 mm."""
+    r, o = key.split("/")
+    g = fixture_genomes(key)
+    on = evaluator(r, o, "native")(g)
+    off = make_evaluator(r, o, "native", threads=2, chunk=2, options=SceneOptions(sleep=False))(g)
+    for name in ("success", "valid", "touched", "masks", "style"):
+        np.testing.assert_array_equal(np.asarray(getattr(on, name)), np.asarray(getattr(off, name)), err_msg=name)
+    np.testing.assert_allclose(np.asarray(on.components[:, :3]), np.asarray(off.components[:, :3]), atol=0.005)
 
 
 @pytest.mark.timeout(600)

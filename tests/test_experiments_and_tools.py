@@ -33,6 +33,17 @@ def test_benchmark_runs_tiny(tmp_path):
         for k in ("scene", "backend", "batch", "threads", "device", "evals_per_s", "steps_per_s", "raw_steps_per_s", "ratio_to_raw", "compile_s"):
             assert k in r
         assert r["steps"] == 20 and r["steps_per_s"] > 0 and r["ratio_to_raw"] > 0
+    assert rows[0]["sleep"] is True  # native: MuJoCo's sleeping, on for ours and raw alike
+
+
+def test_sleep_gain_runs_tiny(tmp_path):
+    sys.path.insert(0, os.path.join(ROOT, "benchmarks"))
+    from sleep_gain import main
+    js = tmp_path / "s.json"
+    assert main(["--scenes", "kuka_iiwa14/cube", "--batch", "3", "--repeats", "1", "--json", str(js)]) == 0
+    (row,) = json.load(open(js))
+    assert row["uniform_gain"] > 0 and row["near_grasp_gain"] > 0
+    assert 0 <= row["near_flips"] <= 3 and row["near_touched"] <= 3
 
 
 @pytest.fixture(scope="module")

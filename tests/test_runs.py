@@ -5,13 +5,14 @@ import os
 import shutil
 
 import jax
+import mujoco
 import numpy as np
 import pytest
 
 from nsmbs_jax.errors import InputError
 from nsmbs_jax.runs import RunConfig, checkpoint, run
 from nsmbs_jax.runs.repertoire import load_repertoire
-from nsmbs_jax.scenes import ROBOTS
+from nsmbs_jax.scenes import ROBOTS, SceneOptions
 from nsmbs_jax.search import SearchConfig
 
 
@@ -235,27 +236,32 @@ def test_run_of_a_declared_ungraspable_pair_says_so(tmp_path, capsys, monkeypatc
     assert "kuka_iiwa14 is declared unable to grasp the gamepad" in capsys.readouterr().err
 
 
-def test_solver_caps_reach_the_scene_and_the_run_directory(tmp_path, monkeypatch):
-    """``iterations`` / ``ls_iterations`` build the run's scene, are stored in config.json (so a
-    resume keeps them), and a config.json written before they existed loads with the reference 20/10."""
+def test_physics_options_reach_the_scene_and_the_run_directory(tmp_path, monkeypatch):
+    """``iterations`` / ``ls_iterations`` and ``sleep`` build the run's scene and are stored in
+    config.json (so a resume keeps them); a config.json written before the solver caps existed loads
+    with the reference 20/10, and one written before ``sleep`` was stored goes on without sleeping."""
     import nsmbs_jax.evaluate as evaluate
     seen = []
     real = evaluate.make_evaluator
 
     def spy(*a, **kw):
         ev = real(*a, **kw)
-        seen.append((int(ev.scene.model.opt.iterations), int(ev.scene.model.opt.ls_iterations)))
+        m = ev.scene.model
+        seen.append((int(m.opt.iterations), int(m.opt.ls_iterations), bool(m.opt.enableflags & mujoco.mjtEnableBit.mjENBL_SLEEP)))
         return ev
     monkeypatch.setattr(evaluate, "make_evaluator", spy)
     d = str(tmp_path / "run")
-    run(small(generations=1, iterations=6, ls_iterations=6), d, progress=False)
-    assert seen == [(6, 6)]
+    run(small(generations=1, iterations=6, ls_iterations=6, sleep=False), d, progress=False)
+    assert seen == [(6, 6, False)]
     with open(os.path.join(d, "config.json")) as fh:
         stored = json.load(fh)
-    assert (stored["iterations"], stored["ls_iterations"]) == (6, 6)
-    assert RunConfig.from_dict(stored).scene_options().iterations == 6
-    old = {k: v for k, v in stored.items() if k not in ("iterations", "ls_iterations")}
-    assert RunConfig.from_dict(old).scene_options() == RunConfig().scene_options()
+    assert (stored["iterations"], stored["ls_iterations"], stored["sleep"]) == (6, 6, False)
+    assert RunConfig.from_stored(stored).scene_options() == SceneOptions(iterations=6, ls_iterations=6, sleep=False)
+    run(None, d, resume=True, generations=2, progress=False)
+    assert seen[-1] == (6, 6, False)
+    old = {k: v for k, v in stored.items() if k not in ("iterations", "ls_iterations", "sleep")}
+    assert RunConfig.from_stored(old).scene_options() == SceneOptions(sleep=False)
+    assert RunConfig.from_stored({**old, "sleep": True}).scene_options() == RunConfig().scene_options() == SceneOptions()
     with pytest.raises(InputError, match="got 0 and 10"):
         RunConfig(iterations=0)
 

@@ -5,7 +5,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from nsmbs_jax.scenes import OBJECTS, ROBOTS, build_scene, candidate_pairs, get_robot
+from nsmbs_jax.errors import InputError
+from nsmbs_jax.scenes import OBJECTS, ROBOTS, SceneOptions, awake, build_scene, candidate_pairs, get_robot
 from nsmbs_jax.scenes.urdf_import import import_urdf, load_urdf
 
 SCENES = list(itertools.product(ROBOTS, OBJECTS))
@@ -95,8 +96,9 @@ def test_published_dimensions():
 @pytest.mark.parametrize("robot,obj", SCENES)
 def test_scene_at_rest(robot, obj):
     """Compiles; only primitives collide; object and robot stay put for 2 s; 1000 steps stay finite;
-    candidate collision pairs stay within the recorded budget."""
-    scene = build_scene(robot, obj)
+    candidate collision pairs stay within the recorded budget. Sleeping off, so that the object's
+    resting contact with the table is simulated at every step (with it on, a resting object sleeps)."""
+    scene = build_scene(robot, obj, SceneOptions(sleep=False))
     m = scene.model
     colliding = (m.geom_contype != 0) | (m.geom_conaffinity != 0)
     assert all(mujoco.mjtGeom(t) in PRIMITIVES for t in m.geom_type[colliding])
@@ -115,3 +117,37 @@ def test_scene_at_rest(robot, obj):
     assert d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number == 0
     # object on the table, robot not touching anything it should not at the start
     assert d.xpos[scene.object_body][2] == pytest.approx(scene.robot.table_center[2], abs=2e-3)
+
+
+SLEEP = int(mujoco.mjtEnableBit.mjENBL_SLEEP)
+
+
+@pytest.mark.parametrize("robot", list(ROBOTS))
+def test_untouched_object_sleeps_and_the_robot_never_does(robot):
+    """With sleeping on (the default), the object left on the table is asleep within 1 s and stays where
+    it was; the robot's trees stay awake; ``awake`` gives a copy with sleeping off, the scene unchanged."""
+    scene = build_scene(robot, "cube")
+    m = scene.model
+    assert m.opt.enableflags & SLEEP
+    obj_tree = m.body_treeid[scene.object_body]
+    robot_trees = {int(m.body_treeid[b]) for b in range(m.nbody) if m.body_treeid[b] >= 0} - {int(obj_tree)}
+    d = mujoco.MjData(m)
+    scene.reset(d)
+    mujoco.mj_forward(m, d)
+    p0 = d.xpos[scene.object_body].copy()
+    for _ in range(int(1.0 / m.opt.timestep)):
+        d.ctrl[:] = scene.ctrl_open
+        mujoco.mj_step(m, d)
+    assert d.tree_asleep[obj_tree] >= 0, "the resting object did not fall asleep"
+    assert all(d.tree_asleep[t] < 0 for t in robot_trees), "a robot tree fell asleep"
+    assert np.linalg.norm(d.xpos[scene.object_body] - p0) < 1e-3
+    a = awake(m)
+    assert not a.opt.enableflags & SLEEP and m.opt.enableflags & SLEEP
+    assert not build_scene(robot, "cube", SceneOptions(sleep=False)).model.opt.enableflags & SLEEP
+
+
+def test_bad_scene_options():
+    with pytest.raises(InputError, match="sleep must be true or false"):
+        SceneOptions(sleep="yes")
+    with pytest.raises(InputError, match="timestep"):
+        SceneOptions(timestep=0.0)

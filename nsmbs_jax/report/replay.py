@@ -18,9 +18,9 @@ def _run_config(run_dir):
 
 
 def _scene_options(cfg):
-    """The run's physics options (solver caps; runs written before they were stored: the reference)."""
+    """The run's physics options (solver caps and sleeping, as the run had them)."""
     from ..runs import RunConfig
-    return RunConfig.from_dict(cfg).scene_options()
+    return RunConfig.from_stored(cfg).scene_options()
 
 
 def _repertoire(run_dir):

@@ -18,10 +18,12 @@ from .record import Record, contact_flags
 
 @functools.lru_cache(maxsize=16)
 def put_scene(scene):
-    """The scene's MjModel on the device (``mjx.put_model``); raises a one-line error if MJX cannot run it."""
+    """The scene's MjModel on the device (``mjx.put_model``, sleeping off: ``scenes.awake``); raises a
+    one-line error if MJX cannot run it."""
     from ..errors import InputError
+    from ..scenes import awake
     try:
-        return mjx.put_model(scene.model)
+        return mjx.put_model(awake(scene.model))
     except Exception as exc:
         raise InputError(f"MJX cannot run scene {scene.name}: {str(exc).splitlines()[0]}") from None
 

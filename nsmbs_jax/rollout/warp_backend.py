@@ -26,6 +26,7 @@ import os
 import jax
 import jax.numpy as jnp
 
+from ..scenes import awake
 from . import sensors
 from .record import Record
 
@@ -134,12 +135,13 @@ def put_model(m):
 
 @functools.lru_cache(maxsize=16)
 def put_scene(scene):
-    """``(sensor MjModel, MJX Warp model)`` of a scene; raises a one-line error if MuJoCo Warp cannot run it."""
+    """``(sensor MjModel, MJX Warp model)`` of a scene, sleeping off (``scenes.awake``); raises a one-line
+    error if MuJoCo Warp cannot run it."""
     from ..errors import InputError
     why = available()
     if why:
         raise InputError(why)
-    m = sensors.sensor_model(scene)
+    m = awake(sensors.sensor_model(scene))
     try:
         return m, put_model(m)
     except Exception as exc:

@@ -7,6 +7,7 @@ import mujoco.mjx.third_party.mujoco_warp as mjw
 import numpy as np
 import warp as wp
 
+from ..scenes import awake
 from .warp_backend import CONTACTS_PER_WORLD, constraint_budget
 
 
@@ -24,10 +25,10 @@ def tick(t: wp.array(dtype=int)):
 
 def raw_warp(scene, ctrl):
     """``run()``: one batch of raw MuJoCo Warp with the given controls ``[B, N, nu]`` (``mujoco_warp.step``
-    on the plain scene model: no sensors, nothing of ours; on a GPU one captured CUDA graph per step,
+    on the plain scene model, with sleeping off as in the ``warp`` backend: no sensors, nothing of ours; on a GPU one captured CUDA graph per step,
     replayed), from the scene's start state. The ceiling of the ``warp`` backend, as raw
     ``mujoco.rollout`` is of ``native``. The first run (compile, capture) happens here."""
-    m = scene.model
+    m = awake(scene.model)
     B, N, nu = ctrl.shape
     mw = mjw.put_model(m)
     mw.opt.warn_overflow = 0

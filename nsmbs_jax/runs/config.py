@@ -22,6 +22,9 @@ class RunConfig:
     ``iterations`` / ``ls_iterations`` cap the constraint solver and its line search (the scene's
     ``SceneOptions``). The reference is 20/10. On a GPU fewer iterations make a step cheaper; 6/6
     keeps all 14 fixture grasps, while 2/4 loses 9 (``benchmarks/solver_fidelity.py``).
+
+    ``sleep`` is MuJoCo's sleeping on the CPU (``SceneOptions.sleep``): an untouched object at rest
+    is not simulated, so the native backend runs faster; MJX and Warp run without it either way.
     """
 
     robot: str = "kuka_iiwa14"
@@ -35,6 +38,7 @@ class RunConfig:
     interpolation: str = "cubic"
     iterations: int = 20
     ls_iterations: int = 10
+    sleep: bool = True
     checkpoint_every: int = 10
     search: SearchConfig = field(default_factory=SearchConfig)
     vary: dict = field(default_factory=dict)
@@ -87,7 +91,7 @@ class RunConfig:
     def scene_options(self):
         """The physics options of the run's scene."""
         from ..scenes import SceneOptions
-        return SceneOptions(iterations=self.iterations, ls_iterations=self.ls_iterations)
+        return SceneOptions(iterations=self.iterations, ls_iterations=self.ls_iterations, sleep=self.sleep)
 
     def search_config(self) -> SearchConfig:
         """The static search configuration: ``k`` widened to the largest per-run ``k``."""
@@ -122,6 +126,14 @@ class RunConfig:
             return cls(search=SearchConfig(**s), **d)
         except TypeError as exc:
             raise InputError(f"bad config: {exc}") from None
+
+    @classmethod
+    def from_stored(cls, d: dict) -> "RunConfig":
+        """The config of a run directory's ``config.json``: :meth:`from_dict`, except that a run written
+        before ``sleep`` was stored ran without sleeping, so it goes on (and replays) without it."""
+        if isinstance(d, dict) and "sleep" not in d:
+            d = {**d, "sleep": False}
+        return cls.from_dict(d)
 
     @classmethod
     def from_file(cls, path: str, search: dict | None = None, **overrides) -> "RunConfig":

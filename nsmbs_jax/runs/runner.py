@@ -130,8 +130,7 @@ def run(config: RunConfig, out_dir: str, *, resume: bool = False, overwrite: boo
     cfg_path = os.path.join(out_dir, "config.json")
     if resume:
         with open(cfg_path) as fh:
-            stored = json.load(fh)
-        config = RunConfig.from_dict(stored)
+            config = RunConfig.from_stored(json.load(fh))
         if generations is not None:
             import dataclasses
             if generations < 0:

@@ -6,6 +6,7 @@ tested only on the explicit ``<pair>`` list of the robot's ``self_collision`` en
 """
 from __future__ import annotations
 
+import copy
 import functools
 from dataclasses import dataclass
 
@@ -25,10 +26,20 @@ AFFINITY = {TABLE: 0, FLOOR: 0, OBJECT: TABLE | FLOOR, ARM: TABLE, HAND: TABLE |
 
 @dataclass(frozen=True)
 class SceneOptions:
-    """Physics options of a scene (defaults: 5 ms step, Newton solver, pyramidal cones).
+    """Physics options of a scene (defaults: 5 ms step, Newton solver, pyramidal cones, sleeping on).
 
     ``iterations`` / ``ls_iterations`` are the constraint solver's caps; on the GPU fewer iterations
     are much faster (see benchmarks/RESULTS.md).
+
+    ``sleep`` turns on MuJoCo's sleeping (``mjENBL_SLEEP``) in the CPU model: the robot's actuated
+    trees never sleep, while an object left at rest on the table stops being simulated until
+    something touches it, which wakes it. Most episodes never touch the object, and its resting
+    contact with the table is a standing cost, so native evaluations run faster: a median 1.2x, up to
+    1.6x (mug, gamepad), about nothing on Pepper, whose hand touches the object in most episodes
+    (``benchmarks/sleep_gain.py``); the committed fixture grasps keep their outcomes. MJX and MuJoCo
+    Warp run the model with it off (:func:`awake`). The flag must be set before any ``MjData`` is
+    made from the model: turning it on in a model whose data already existed crashed
+    ``mujoco.rollout`` (mujoco 4.1.0).
     """
 
     timestep: float = 0.005
@@ -36,6 +47,7 @@ class SceneOptions:
     ls_iterations: int = 10
     friction: float = 1.0
     extra_hold_s: float = 1.0
+    sleep: bool = True
 
     def __post_init__(self):
         from ..errors import InputError
@@ -43,6 +55,8 @@ class SceneOptions:
             raise InputError(f"timestep must be in (0, 0.05] s, got {self.timestep}")
         if self.iterations < 1 or self.ls_iterations < 1:
             raise InputError(f"solver iterations must be >= 1, got {self.iterations} and {self.ls_iterations} (line search)")
+        if not isinstance(self.sleep, bool):
+            raise InputError(f"sleep must be true or false, got {self.sleep!r}")
 
 
 @dataclass(frozen=True, eq=False)
@@ -100,6 +114,15 @@ class Scene:
         mujoco.mj_resetDataKeyframe(self.model, data, self.start_key)
 
 
+def awake(model: mujoco.MjModel) -> mujoco.MjModel:
+    """A copy of ``model`` with MuJoCo's sleeping off: the model the MJX and Warp backends put on the
+    device. MJX's JAX implementation has no sleeping; MuJoCo Warp has, but it adds island and sleep
+    kernels to a step whose latency bounds the GPU search, and it has not been timed there."""
+    m = copy.copy(model)
+    m.opt.enableflags &= ~int(mujoco.mjtEnableBit.mjENBL_SLEEP)
+    return m
+
+
 def _body_subtree(model, root):
     ids = [b for b in range(model.nbody) if _is_ancestor(model, root, b)]
     return np.array(ids)
@@ -121,6 +144,8 @@ def _build_spec(robot: RobotSpec, obj: ObjectSpec, options: SceneOptions) -> muj
     spec.option.iterations = options.iterations
     spec.option.ls_iterations = options.ls_iterations
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    if options.sleep:
+        spec.option.enableflags |= int(mujoco.mjtEnableBit.mjENBL_SLEEP)
     spec.compiler.autolimits = True
     spec.visual.global_.offwidth = 1280
     spec.visual.global_.offheight = 960
