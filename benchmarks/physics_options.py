@@ -78,6 +78,8 @@ def main(argv=None):
         "no gravity compensation": lambda m: m.body_gravcomp.__setitem__(slice(None), 0),
         "10 ms step (cost per step; an episode has half the steps)": set_opt("timestep", 2 * base.opt.timestep),
         "no contacts (bound only)": disable(D.mjDSBL_CONTACT),
+        # the scene sleeps by default (SceneOptions.sleep); a fresh MjData is made for each timing
+        "sleeping off": lambda m: setattr(m.opt, "enableflags", m.opt.enableflags & ~int(mujoco.mjtEnableBit.mjENBL_SLEEP)),
     }
     print(f"\n| variant | ratio to the unchanged scene (median of {a.repeats}) |\n|---|---|")
     for name, f in variants.items():

@@ -25,8 +25,8 @@ def tick(t: wp.array(dtype=int)):
 
 def raw_warp(scene, ctrl):
     """``run()``: one batch of raw MuJoCo Warp with the given controls ``[B, N, nu]`` (``mujoco_warp.step``
-    on the plain scene model, with sleeping off as in the ``warp`` backend: no sensors, nothing of ours; on a GPU one captured CUDA graph per step,
-    replayed), from the scene's start state. The ceiling of the ``warp`` backend, as raw
+    on the plain scene model, sleeping off as in the ``warp`` backend: no sensors, nothing of ours; on
+    a GPU one captured CUDA graph per step, replayed), from the scene's start state. The ceiling of the ``warp`` backend, as raw
     ``mujoco.rollout`` is of ``native``. The first run (compile, capture) happens here."""
     m = awake(scene.model)
     B, N, nu = ctrl.shape
