@@ -82,10 +82,12 @@ def test_replay_png_strip(run_with_repertoire, tmp_path):
     assert main(["replay", str(run_with_repertoire), "--index", "5", "-o", out]) == 2
 
 
-def test_replay_and_export_use_the_runs_solver_caps():
-    """A run made with other solver caps is replayed and exported with them, and a config.json from
-    before the caps were stored with the reference 20/10."""
+def test_replay_and_export_use_the_runs_physics_options():
+    """A run made with other solver caps or sleeping is replayed and exported with them; a config.json
+    from before the caps were stored gets the reference 20/10, and one from before ``sleep`` was
+    stored runs without sleeping, as that run did."""
     from nsmbs_jax.report.replay import _scene_options
     from nsmbs_jax.scenes import SceneOptions
-    assert _scene_options({"iterations": 6, "ls_iterations": 6}) == SceneOptions(iterations=6, ls_iterations=6)
-    assert _scene_options({"robot": "baxter"}) == SceneOptions()
+    assert _scene_options({"iterations": 6, "ls_iterations": 6, "sleep": True}) == SceneOptions(iterations=6, ls_iterations=6)
+    assert _scene_options({"sleep": False}) == SceneOptions(sleep=False)
+    assert _scene_options({"robot": "baxter"}) == SceneOptions(sleep=False)
