@@ -29,6 +29,7 @@ def main(argv=None):
     from mujoco import rollout
 
     from nsmbs_jax.evaluate import make_evaluator
+    from nsmbs_jax.scenes.compose import SLEEP_FLAG
     r, o = a.scene.split("/")
     ev = make_evaluator(r, o, "native", threads=1)
     g = np.random.default_rng(0).uniform(-1, 1, (a.batch, ev.genome_size))
@@ -79,7 +80,7 @@ def main(argv=None):
         "10 ms step (cost per step; an episode has half the steps)": set_opt("timestep", 2 * base.opt.timestep),
         "no contacts (bound only)": disable(D.mjDSBL_CONTACT),
         # the scene sleeps by default (SceneOptions.sleep); a fresh MjData is made for each timing
-        "sleeping off": lambda m: setattr(m.opt, "enableflags", m.opt.enableflags & ~int(mujoco.mjtEnableBit.mjENBL_SLEEP)),
+        "sleeping off": lambda m: setattr(m.opt, "enableflags", m.opt.enableflags & ~SLEEP_FLAG),
     }
     print(f"\n| variant | ratio to the unchanged scene (median of {a.repeats}) |\n|---|---|")
     for name, f in variants.items():

@@ -30,7 +30,7 @@ import warp as wp
 
 from nsmbs_jax.bench import alternating
 from nsmbs_jax.evaluate import make_evaluator
-from nsmbs_jax.scenes import awake
+from nsmbs_jax.scenes.compose import SLEEP_FLAG, awake
 from nsmbs_jax.rollout.warp_backend import CONTACTS_PER_WORLD, constraint_budget
 from nsmbs_jax.rollout.warp_raw import set_ctrl
 
@@ -71,7 +71,7 @@ def _variants(base):
         "solver 6/6": (mj(iterations=6, ls_iterations=6), None),
         f"ccd iterations {base.opt.ccd_iterations // 4}": (mj(ccd_iterations=max(1, base.opt.ccd_iterations // 4)), None),
         "Euler integrator": (mj(integrator=mujoco.mjtIntegrator.mjINT_EULER), None),
-        "sleeping on (as on the CPU)": (mj(enableflags=base.opt.enableflags | int(mujoco.mjtEnableBit.mjENBL_SLEEP)), None),
+        "sleeping on (as on the CPU)": (mj(enableflags=base.opt.enableflags | SLEEP_FLAG), None),
         "no graph conditionals": (None, w(graph_conditional=False)),
         "SAP broadphase": (None, w(broadphase=mjw.BroadphaseType.SAP_TILE)),
         "no qacc_smooth (experimental)": (None, w(run_qacc_smooth=False)),

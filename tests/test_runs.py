@@ -5,14 +5,13 @@ import os
 import shutil
 
 import jax
-import mujoco
 import numpy as np
 import pytest
 
 from nsmbs_jax.errors import InputError
 from nsmbs_jax.runs import RunConfig, checkpoint, run
 from nsmbs_jax.runs.repertoire import load_repertoire
-from nsmbs_jax.scenes import ROBOTS, SceneOptions
+from nsmbs_jax.scenes import ROBOTS, SceneOptions, sleeps
 from nsmbs_jax.search import SearchConfig
 
 
@@ -247,7 +246,7 @@ def test_physics_options_reach_the_scene_and_the_run_directory(tmp_path, monkeyp
     def spy(*a, **kw):
         ev = real(*a, **kw)
         m = ev.scene.model
-        seen.append((int(m.opt.iterations), int(m.opt.ls_iterations), bool(m.opt.enableflags & mujoco.mjtEnableBit.mjENBL_SLEEP)))
+        seen.append((int(m.opt.iterations), int(m.opt.ls_iterations), sleeps(m)))
         return ev
     monkeypatch.setattr(evaluate, "make_evaluator", spy)
     d = str(tmp_path / "run")

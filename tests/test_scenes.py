@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from nsmbs_jax.errors import InputError
-from nsmbs_jax.scenes import OBJECTS, ROBOTS, SceneOptions, awake, build_scene, candidate_pairs, get_robot
+from nsmbs_jax.scenes import OBJECTS, ROBOTS, SceneOptions, awake, build_scene, candidate_pairs, get_robot, sleeps
 from nsmbs_jax.scenes.urdf_import import import_urdf, load_urdf
 
 SCENES = list(itertools.product(ROBOTS, OBJECTS))
@@ -119,8 +119,6 @@ def test_scene_at_rest(robot, obj):
     assert d.xpos[scene.object_body][2] == pytest.approx(scene.robot.table_center[2], abs=2e-3)
 
 
-SLEEP = int(mujoco.mjtEnableBit.mjENBL_SLEEP)
-
 
 @pytest.mark.parametrize("robot", list(ROBOTS))
 def test_untouched_object_sleeps_and_the_robot_never_does(robot):
@@ -128,7 +126,7 @@ def test_untouched_object_sleeps_and_the_robot_never_does(robot):
     it was; the robot's trees stay awake; ``awake`` gives a copy with sleeping off, the scene unchanged."""
     scene = build_scene(robot, "cube")
     m = scene.model
-    assert m.opt.enableflags & SLEEP
+    assert sleeps(m)
     obj_tree = m.body_treeid[scene.object_body]
     robot_trees = {int(m.body_treeid[b]) for b in range(m.nbody) if m.body_treeid[b] >= 0} - {int(obj_tree)}
     d = mujoco.MjData(m)
@@ -142,8 +140,8 @@ def test_untouched_object_sleeps_and_the_robot_never_does(robot):
     assert all(d.tree_asleep[t] < 0 for t in robot_trees), "a robot tree fell asleep"
     assert np.linalg.norm(d.xpos[scene.object_body] - p0) < 1e-3
     a = awake(m)
-    assert not a.opt.enableflags & SLEEP and m.opt.enableflags & SLEEP
-    assert not build_scene(robot, "cube", SceneOptions(sleep=False)).model.opt.enableflags & SLEEP
+    assert not sleeps(a) and sleeps(m)
+    assert not sleeps(build_scene(robot, "cube", SceneOptions(sleep=False)).model)
 
 
 def test_bad_scene_options():

@@ -114,12 +114,20 @@ class Scene:
         mujoco.mj_resetDataKeyframe(self.model, data, self.start_key)
 
 
+SLEEP_FLAG = int(mujoco.mjtEnableBit.mjENBL_SLEEP)
+
+
+def sleeps(model: mujoco.MjModel) -> bool:
+    """Whether MuJoCo's sleeping is on in ``model`` (:attr:`SceneOptions.sleep`)."""
+    return bool(model.opt.enableflags & SLEEP_FLAG)
+
+
 def awake(model: mujoco.MjModel) -> mujoco.MjModel:
     """A copy of ``model`` with MuJoCo's sleeping off: the model the MJX and Warp backends put on the
     device. MJX's JAX implementation has no sleeping; MuJoCo Warp has, but it adds island and sleep
     kernels to a step whose latency bounds the GPU search, and it has not been timed there."""
     m = copy.copy(model)
-    m.opt.enableflags &= ~int(mujoco.mjtEnableBit.mjENBL_SLEEP)
+    m.opt.enableflags &= ~SLEEP_FLAG
     return m
 
 
@@ -145,7 +153,7 @@ def _build_spec(robot: RobotSpec, obj: ObjectSpec, options: SceneOptions) -> muj
     spec.option.ls_iterations = options.ls_iterations
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     if options.sleep:
-        spec.option.enableflags |= int(mujoco.mjtEnableBit.mjENBL_SLEEP)
+        spec.option.enableflags |= SLEEP_FLAG
     spec.compiler.autolimits = True
     spec.visual.global_.offwidth = 1280
     spec.visual.global_.offheight = 960
