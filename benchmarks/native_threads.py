@@ -5,11 +5,12 @@ alternating rounds of one process.
 Variants:
   plain         the plain scene (no sensors), outputs allocated by each call (what ``nsmbs bench`` calls raw);
   plain-reuse   the plain scene, output arrays allocated once and reused (no fresh pages to fault in);
-  sensor        the scene with the record's sensors, outputs allocated by each call;
+  sensor        the model the evaluator's C threads step (``NativeEvaluator.sim_model``: the scene with
+                the record's contact and frame sensors), outputs allocated by each call;
   sensor-reuse  the sensor scene, output arrays reused;
   sensor-pool   the sensor scene, output arrays reused and a thread pool kept across calls;
-  evaluator     what the native backend runs (``NativeEvaluator.rollout``: the sensor scene, the
-                sensors written by the C threads straight into a fresh array).
+  evaluator     what the native backend runs (``NativeEvaluator.rollout``: that model, then the
+                actuator-force and clock columns from the recorded state, on one Python thread).
 
 Each row: median seconds, speed-up over the same variant on one thread, and the median ratio to
 ``plain`` at the same thread count (above 1 is faster than raw).
@@ -35,7 +36,7 @@ def timers(ctrl, threads, scene_key):
     init = np.repeat(ev._native.initial_state[None], B, 0)
     out = {}
     for name in VARIANTS[:-1]:
-        model = ev.scene.model if name.startswith("plain") else ev._native.model
+        model = ev.scene.model if name.startswith("plain") else ev._native.sim_model  # the model our C threads step
         kw = {}
         if name.endswith(("reuse", "pool")):
             nstate = mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_FULLPHYSICS)

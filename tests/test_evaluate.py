@@ -136,6 +136,7 @@ def test_unstable_episode_is_invalid_and_leaves_neighbours_alone():
     import copy
 
     import jax.numpy as jnp
+    import mujoco
     from mujoco import rollout as mj_rollout
 
     ev = evaluator("kuka_iiwa14", "cube", "native")
@@ -149,7 +150,8 @@ def test_unstable_episode_is_invalid_and_leaves_neighbours_alone():
     hot.dof_armature[:] = 0
     ctrl, tg = ev._controls(jnp.asarray(g))
     init = np.repeat(nat.initial_state[None], 3, 0)
-    _, sd = mj_rollout.rollout([nat.model, hot, nat.model], nat._datas, init, np.asarray(ctrl, np.float64),
+    datas = [mujoco.MjData(nat.model) for _ in range(2)]  # all sensors in C (nat._datas are the lean model's)
+    _, sd = mj_rollout.rollout([nat.model, hot, nat.model], datas, init, np.asarray(ctrl, np.float64),
                                initial_warmstart=np.zeros((3, nat.model.nv)))
     out = ev._outcome(jax.tree.map(jnp.asarray, nat.parse(sd)), tg)
     assert not bool(out.valid[1]) and not np.asarray(out.masks)[1].any()

@@ -1,8 +1,11 @@
 """The per-step record as MuJoCo sensors: one sensor model and one parser for the backends that read sensors.
 
 The native backend (C rollouts) and the ``warp`` backend (MJX's MuJoCo Warp implementation) both
-run the scene with these sensors appended and turn ``sensordata [..., N, nsensordata]`` into a
-:class:`~nsmbs_jax.rollout.record.Record` with :func:`parse`, in numpy or in jax.numpy:
+turn the ``sensordata [..., N, nsensordata]`` of :func:`sensor_model` into a
+:class:`~nsmbs_jax.rollout.record.Record` with :func:`parse`, in numpy or in jax.numpy. ``warp`` runs
+every sensor in its kernels; the native backend runs the contact and frame sensors in C and fills in
+the actuator forces and the clock from the recorded state (:func:`state_columns`, the same bits).
+The sensors:
 
 * contact sensors on subtrees: hand-object touch and deepest penetration, object-table,
   object-floor, robot-table, robot self-contact, and (mug) the hand on each mug part;
@@ -22,9 +25,15 @@ from ..scenes.objects import MUG_PARTS
 from .record import Record
 
 
-@functools.lru_cache(maxsize=16)
-def sensor_model(scene) -> mujoco.MjModel:
-    """The scene's model with the record's sensors appended (same bodies, geoms and state size)."""
+@functools.lru_cache(maxsize=32)
+def sensor_model(scene, lean: bool = False) -> mujoco.MjModel:
+    """The scene's model with the record's sensors appended (same bodies, geoms and state size).
+
+    ``lean``: only the contact and frame sensors, which come first in the full model's
+    ``sensordata``. The actuator-force and clock sensors that follow them are left out: the native
+    backend computes them from the recorded state (:func:`state_columns`), since with MuJoCo's
+    sleeping on every sensor costs a sleep check per sensor stage and step (about 11 % of a step on
+    Kuka + cube, benchmarks/RESULTS.md session 16)."""
     m = scene.model
     body = lambda i: m.body(i).name
     hand, obj, robot, ee = body(scene.hand_root_body), body(scene.object_body), body(scene.robot_root_body), body(scene.ee_body)
@@ -37,11 +46,94 @@ def sensor_model(scene) -> mujoco.MjModel:
          f'<contact subtree1="{robot}" subtree2="{robot}" data="found" num="1"/>']
     if scene.obj.has_parts:
         s += [f'<contact subtree1="{hand}" body2="mug_{p}" data="found" num="1"/>' for p in MUG_PARTS]
-    s += [f'<actuatorfrc actuator="{m.actuator(i).name}"/>' for i in range(m.nu)]
-    s += ['<clock/>']
+    if not lean:
+        s += [f'<actuatorfrc actuator="{m.actuator(i).name}"/>' for i in range(m.nu)]
+        s += ['<clock/>']
     xml = scene.spec.to_xml()
     xml = re.sub(r"</mujoco>\s*$", "<sensor>" + "".join(s) + "</sensor></mujoco>", xml)
     return mujoco.MjSpec.from_string(xml).compile()
+
+
+def forces_from_state(model: mujoco.MjModel) -> bool:
+    """Whether :func:`actuator_force` is MuJoCo's own actuator force for every actuator of ``model``:
+    joint transmissions on hinge or slide joints, no activation dynamics, a fixed gain and an affine
+    (or no) bias, actuation on. (The robots of ``models/`` all qualify; anything else keeps the sensors.)"""
+    j = model.actuator_trnid[:, 0]
+    return bool(model.nu and (model.actuator_trntype == mujoco.mjtTrn.mjTRN_JOINT).all()
+                and np.isin(model.jnt_type[j], (mujoco.mjtJoint.mjJNT_HINGE, mujoco.mjtJoint.mjJNT_SLIDE)).all()
+                and (model.actuator_dyntype == mujoco.mjtDyn.mjDYN_NONE).all()
+                and (model.actuator_gaintype == mujoco.mjtGain.mjGAIN_FIXED).all()
+                and np.isin(model.actuator_biastype, (mujoco.mjtBias.mjBIAS_NONE, mujoco.mjtBias.mjBIAS_AFFINE)).all()
+                and not model.actuator_actearly.any()
+                and not model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_ACTUATION)
+
+
+def actuator_force(model: mujoco.MjModel, i: int, ctrl, joint_qpos, joint_qvel) -> np.ndarray:
+    """MuJoCo's ``actuator_force[i]`` for an actuator that :func:`forces_from_state` accepts, as
+    ``mj_fwdActuation`` computes it (the same operations in the same order, so the same bits): the
+    control clamped to its range, ``gain * ctrl + (b0 + b1 * length + b2 * velocity)`` with
+    ``length = gear * qpos`` and ``velocity = gear * qvel`` of the actuator's joint, then clamped to
+    the force range. ``ctrl``, ``joint_qpos``, ``joint_qvel``: arrays of one shape, the control of
+    actuator ``i`` and the position and velocity of its joint (``qpos[jnt_qposadr[trnid]]``,
+    ``qvel[jnt_dofadr[trnid]]``). One actuator at a time: numpy is several times slower on a
+    ``[..., nu]`` array, whose innermost loop is only ``nu`` long."""
+    m = model
+    gear = m.actuator_gear[i, 0]
+    if m.actuator_ctrllimited[i] and not m.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_CLAMPCTRL:
+        ctrl = np.clip(ctrl, *m.actuator_ctrlrange[i])
+    force = m.actuator_gainprm[i, 0] * ctrl
+    if m.actuator_biastype[i] == mujoco.mjtBias.mjBIAS_AFFINE:
+        b0, b1, b2 = m.actuator_biasprm[i, :3]
+        bias = b1 * (gear * joint_qpos)
+        bias += b0
+        bias += b2 * (gear * joint_qvel)
+        force += bias
+    if m.actuator_forcelimited[i]:
+        force = np.clip(force, *m.actuator_forcerange[i])
+    return force
+
+
+def state_columns(model: mujoco.MjModel, ctrl, state, initial_state, out=None) -> np.ndarray:
+    """The sensor columns :func:`sensor_model` leaves out when ``lean`` (the full model's sensors from
+    the first actuator-force sensor on), from ``mujoco.rollout``'s per-step ``state [B, N, nstate]``
+    (``mjSTATE_FULLPHYSICS`` after step k) and the controls ``ctrl [B, N, nu]``. Sensors of step k
+    see the state before it (after step k - 1, or ``initial_state`` for k = 0), as in ``mj_step``.
+
+    The clock column is that state's time, or NaN where step k did not end in a finite state one
+    timestep later: MuJoCo's instability guard reset the state during the step (a reset shows in the
+    clock sensor only from the step after it, if it came after the sensors), so :func:`parse` marks
+    such an episode not ``finite`` from step k on, never later than the clock sensor would.
+    ``out``: an array ``[B, N, columns]`` to write them into (returned)."""
+    m = model
+    size = lambda bits: mujoco.mj_stateSize(m, bits)
+    S = mujoco.mjtState
+    t0 = size(S.mjSTATE_TIME)
+    q0 = size(S.mjSTATE_TIME | S.mjSTATE_QPOS)
+    if t0 != 1 or q0 - t0 != m.nq or size(S.mjSTATE_TIME | S.mjSTATE_QPOS | S.mjSTATE_QVEL) - q0 != m.nv:
+        raise ValueError("unexpected mjSTATE_FULLPHYSICS layout")
+    B, N = state.shape[:2]
+
+    def before(i):  # state column i before each step: [B, N]
+        x = np.empty((B, N))
+        x[:, 0] = initial_state[i]
+        x[:, 1:] = state[:, :-1, i]
+        return x
+    first = int(np.flatnonzero(m.sensor_type == mujoco.mjtSensor.mjSENS_ACTUATORFRC)[0])
+    if out is None:
+        out = np.empty((B, N, m.nsensordata - m.sensor_adr[first]))
+    for k in range(first, m.nsensor):
+        col = m.sensor_adr[k] - m.sensor_adr[first]
+        if m.sensor_type[k] == mujoco.mjtSensor.mjSENS_ACTUATORFRC:
+            a = m.sensor_objid[k]
+            jnt = m.actuator_trnid[a, 0]
+            out[..., col] = actuator_force(m, a, ctrl[..., a], before(t0 + m.jnt_qposadr[jnt]), before(q0 + m.jnt_dofadr[jnt]))
+        elif m.sensor_type[k] == mujoco.mjtSensor.mjSENS_CLOCK:
+            time = before(0)
+            stepped = np.abs(state[..., 0] - time - m.opt.timestep) < 0.5 * m.opt.timestep
+            out[..., col] = np.where(stepped & np.isfinite(state.sum(-1)), time, np.nan)  # a sum: NaN if any is
+        else:
+            raise ValueError(f"sensor {k} ({mujoco.mjtSensor(m.sensor_type[k]).name}) is not derived from the state")
+    return out
 
 
 def parse(scene, model: mujoco.MjModel, sd, xp=np) -> Record:

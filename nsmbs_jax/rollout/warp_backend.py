@@ -2,8 +2,8 @@
 
 The same ``jax.lax.scan`` over steps and ``vmap`` over episodes as the ``mjx`` backend, but every
 step runs MuJoCo Warp's CUDA (or CPU) kernels, called from JAX through XLA's FFI. It runs the
-scene with the native backend's sensors (``rollout.sensors``), so its record comes from the same
-contact, frame and actuator-force sensors as the C rollouts, parsed by the same code.
+scene with the record's sensors (``rollout.sensors.sensor_model``), so its record comes from the
+same contact, frame and actuator-force sensors as the native backend's, parsed by the same code.
 
 MuJoCo Warp keeps one contact pool for all worlds of a call and a fixed constraint budget per
 world: :data:`CONTACTS_PER_WORLD` and :func:`constraint_budget` size them from the scene. An

@@ -1,0 +1,118 @@
+"""The record's sensors: actuator forces and the clock taken from the recorded state (native backend)
+against MuJoCo's own sensors, bit for bit, and the fallback to sensors where that is not possible."""
+import copy
+
+import mujoco
+import numpy as np
+import pytest
+from mujoco import rollout as mj_rollout
+
+from helpers import FIXTURES, evaluator, fixture_genomes
+from nsmbs_jax.rollout import sensors
+from nsmbs_jax.rollout.native import NativeEvaluator
+
+#: every case actuator_force handles: gear, control and force clamps active, a velocity term,
+#: a motor with no bias, a slide joint, and a free body so that qpos and qvel addresses differ
+ARM = """<mujoco><option timestep="0.005"/><worldbody>
+  <body name="free" pos="1 0 0"><freejoint/><geom size=".1" mass="1"/></body>
+  <body><joint name="h1" type="hinge" axis="0 1 0"/><geom type="capsule" fromto="0 0 0 .3 0 0" size=".03"/>
+    <body pos=".3 0 0"><joint name="s1" type="slide" axis="1 0 0" range="-.1 .1"/><geom size=".04"/></body>
+    <body pos=".3 0 0"><joint name="h2" type="hinge" axis="0 0 1"/><geom type="box" size=".05 .02 .02"/></body>
+  </body></worldbody>
+  <actuator>
+    <position name="a0" joint="h1" kp="80" kv="3" gear="2" ctrlrange="-1 1" forcerange="-5 5"/>
+    <position name="a1" joint="s1" kp="300" ctrlrange="-.05 .05"/>
+    <motor name="a2" joint="h2" gear="0.5" ctrlrange="-2 2" forcerange="-0.4 0.4"/>
+  </actuator>
+  <sensor><actuatorfrc actuator="a0"/><actuatorfrc actuator="a1"/><actuatorfrc actuator="a2"/></sensor></mujoco>"""
+
+
+def test_actuator_forces_are_mujocos_own_bits():
+    """``actuator_force`` against ``mj_fwdActuation`` over 300 steps of controls beyond their
+    ranges (both clamps act on some steps, not on others, so the test cannot pass on one branch)."""
+    m = mujoco.MjModel.from_xml_string(ARM)
+    assert sensors.forces_from_state(m)
+    d = mujoco.MjData(m)
+    rng = np.random.default_rng(0)
+    got, want, ctrls = [], [], []
+    for _ in range(300):
+        d.ctrl[:] = rng.uniform(-3, 3, m.nu)
+        q, v, u = d.qpos.copy(), d.qvel.copy(), d.ctrl.copy()
+        mujoco.mj_step(m, d)
+        j = m.actuator_trnid[:, 0]
+        got.append([sensors.actuator_force(m, i, u[i], q[m.jnt_qposadr[j[i]]], v[m.jnt_dofadr[j[i]]]) for i in range(m.nu)])
+        want.append(d.sensordata.copy())  # computed inside mj_step from q, v and u
+        ctrls.append(u)
+    got, want, ctrls = np.array(got), np.array(want), np.array(ctrls)
+    np.testing.assert_array_equal(got, want)
+    assert (np.abs(want[:, 0]) == 5).any() and (np.abs(want[:, 0]) < 5).any()  # force clamp, both ways
+    assert (np.abs(ctrls[:, 1]) > 0.05).any() and (np.abs(want[:, 2]) < 0.4).any()
+
+
+@pytest.mark.parametrize("actuator", ['<motor site="s" gear="1 0 0 0 0 0"/>', '<general joint="h1" dyntype="filter" dynprm="0.1"/>',
+                                      '<general joint="h1" gaintype="affine" gainprm="1 1"/>'])
+def test_other_actuators_are_not_taken_from_the_state(actuator):
+    xml = ARM.replace('<body><joint name="h1"', '<body><site name="s"/><joint name="h1"').replace(
+        '<motor name="a2"', actuator + '<motor name="a2"')
+    assert not sensors.forces_from_state(mujoco.MjModel.from_xml_string(xml))
+
+
+@pytest.mark.parametrize("robot", ["kuka_iiwa14", "baxter", "pepper"])
+def test_lean_rollout_gives_the_bits_of_all_sensors_in_c(robot):
+    """The native evaluator steps the lean sensor model and fills in the actuator forces and the clock
+    from the state: its sensordata is bit-identical to running every sensor in C, on the mug (the
+    most sensors: hand on each part) with a known-good grasp where there is one and random genomes."""
+    ev = evaluator(robot, "mug", "native")
+    nat = ev._native
+    assert nat.sim_model is not nat.model and nat.sim_model.nsensordata < nat.model.nsensordata
+    key = f"{robot}/mug"
+    g = np.random.default_rng(4).uniform(-1, 1, (3, ev.genome_size))
+    if key in FIXTURES:
+        g = np.concatenate([fixture_genomes(key), g])
+    ctrl = np.asarray(ev.controls(g)[0], np.float64)
+    B, N, _ = ctrl.shape
+    ref = np.empty((B, N, nat.model.nsensordata))
+    mj_rollout.rollout(nat.model, [mujoco.MjData(nat.model)], np.repeat(nat.initial_state[None], B, 0), ctrl,
+                       initial_warmstart=np.zeros((B, nat.model.nv)), sensordata=ref)
+    np.testing.assert_array_equal(nat.rollout(ctrl), ref)
+    assert nat.parse(ref).touch.any()  # the hand reaches the mug in some episode
+
+
+def _hot(model):
+    """A copy with huge servo gains, which blows most episodes up within a few hundred steps."""
+    hot = copy.deepcopy(model)
+    hot.actuator_gainprm[:, 0] *= 1e7
+    hot.actuator_biasprm[:, 1] *= 1e7
+    hot.actuator_forcerange[:] *= 1e7
+    hot.dof_armature[:] = 0
+    return hot
+
+
+def test_a_blow_up_is_flagged_no_later_than_by_the_clock_sensor():
+    """Unstable episodes (MuJoCo resets their state): the record taken partly from the state marks
+    each one not finite from the same step as the sensors in C, or earlier (a reset inside a step
+    shows in the state at once), and agrees bit for bit up to there."""
+    ev = evaluator("kuka_iiwa14", "cube", "native")
+    nat = NativeEvaluator(ev.scene, threads=2)
+    nat.model, nat.sim_model = _hot(nat.model), _hot(nat.sim_model)
+    g = np.random.default_rng(1).uniform(-1, 1, (4, ev.genome_size))
+    ctrl = np.asarray(ev.controls(g)[0], np.float64)[:, :400]
+    B, N, _ = ctrl.shape
+    ref = np.empty((B, N, nat.model.nsensordata))
+    mj_rollout.rollout(nat.model, [mujoco.MjData(nat.model)], np.repeat(nat.initial_state[None], B, 0), ctrl,
+                       initial_warmstart=np.zeros((B, nat.model.nv)), sensordata=ref)
+    new = nat.rollout(ctrl)
+    a, b = nat.parse(ref).finite, nat.parse(new).finite
+    assert not a[:, -1].all()  # something blew up, so the test is not vacuous
+    assert (a[:, -1] == b[:, -1]).all() and (b <= a).all()
+    np.testing.assert_array_equal(np.where(b[..., None], new, 0), np.where(b[..., None], ref, 0))
+
+
+def test_without_state_forces_the_evaluator_runs_every_sensor_in_c(monkeypatch):
+    monkeypatch.setattr(sensors, "forces_from_state", lambda m: False)
+    ev = evaluator("baxter", "cube", "native")
+    nat = NativeEvaluator(ev.scene, threads=2)
+    assert nat.sim_model is nat.model
+    ctrl = np.asarray(ev.controls(fixture_genomes("baxter/cube") if "baxter/cube" in FIXTURES else
+                                  np.zeros((2, ev.genome_size)))[0], np.float64)
+    np.testing.assert_array_equal(nat.rollout(ctrl), ev._native.rollout(ctrl))
