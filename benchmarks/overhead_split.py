@@ -35,13 +35,15 @@ def split(scene_key, batch, repeats, threads=1):
     state = raw(nat.sim_model)()[0]
     sd = nat.rollout(ctrl)
     rec = nat.parse(sd)
-    columns = (lambda: sensors.state_columns(nat.model, ctrl, state, nat.initial_state)) if nat.sim_model is not nat.model else (lambda: None)
+    lean = nat.sim_model is not nat.model
+    columns = (lambda: sensors.state_columns(nat.model, ctrl, state, nat.initial_state)) if lean else (lambda: None)
     plain, sim, allc, full, cols, parse, outcome = alternating(
         [raw(ev.scene.model), raw(nat.sim_model), raw(nat.model), lambda: ev(g), columns, lambda: nat.parse(sd),
          lambda: jax.block_until_ready(ev._in_chunks(ev._outcome, rec, np.asarray(tg)))], repeats)
     return {"raw/evaluator's C rollout": pair_ratio(plain, sim), "raw/all sensors in C": pair_ratio(plain, allc),
             "raw/full evaluator": pair_ratio(plain, full), "evaluation_s": statistics.median(full),
-            "state columns_s": statistics.median(cols), "parse_s": statistics.median(parse), "outcome_s": statistics.median(outcome)}
+            "state columns_s": statistics.median(cols), "parse_s": statistics.median(parse),
+            "outcome_s": statistics.median(outcome)}
 
 
 if __name__ == "__main__":

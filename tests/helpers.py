@@ -26,3 +26,15 @@ def hold_genome(robot, obj):
     s = ev.scene
     start = 2 * (np.array(s.robot.start_pose) - s.arm_lower) / (s.arm_upper - s.arm_lower) - 1
     return np.concatenate([start, start, start, [1.0]])
+
+
+def hot_model(model):
+    """A copy of a robot scene's model with huge servo gains, which blows most episodes up within a
+    few hundred steps (MuJoCo's instability guard resets them)."""
+    import copy
+    hot = copy.deepcopy(model)
+    hot.actuator_gainprm[:, 0] *= 1e7
+    hot.actuator_biasprm[:, 1] *= 1e7
+    hot.actuator_forcerange[:] *= 1e7
+    hot.dof_armature[:] = 0
+    return hot

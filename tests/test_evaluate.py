@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from helpers import FIXTURES, evaluator, fixture_genomes, hold_genome
+from helpers import FIXTURES, evaluator, fixture_genomes, hold_genome, hot_model
 from nsmbs_jax.errors import InputError
 from nsmbs_jax.evaluate import make_evaluator
 from nsmbs_jax.scenes import OBJECTS, ROBOTS, SceneOptions
@@ -133,8 +133,6 @@ def test_eligibility_rules_on_random_genomes(seed):
 def test_unstable_episode_is_invalid_and_leaves_neighbours_alone():
     """Huge servo gains (a test copy of the model) blow one episode up: invalid, no exception, and
     the other episodes of its batch are identical to a clean run of them."""
-    import copy
-
     import jax.numpy as jnp
     import mujoco
     from mujoco import rollout as mj_rollout
@@ -143,11 +141,7 @@ def test_unstable_episode_is_invalid_and_leaves_neighbours_alone():
     nat = ev._native
     g = np.random.default_rng(1).uniform(-1, 1, (3, ev.genome_size))
     clean = ev(g)
-    hot = copy.deepcopy(nat.model)
-    hot.actuator_gainprm[:, 0] *= 1e7
-    hot.actuator_biasprm[:, 1] *= 1e7
-    hot.actuator_forcerange[:] *= 1e7
-    hot.dof_armature[:] = 0
+    hot = hot_model(nat.model)
     ctrl, tg = ev._controls(jnp.asarray(g))
     init = np.repeat(nat.initial_state[None], 3, 0)
     datas = [mujoco.MjData(nat.model) for _ in range(2)]  # all sensors in C (nat._datas are the lean model's)

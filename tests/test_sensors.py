@@ -1,13 +1,11 @@
 """The record's sensors: actuator forces and the clock taken from the recorded state (native backend)
 against MuJoCo's own sensors, bit for bit, and the fallback to sensors where that is not possible."""
-import copy
-
 import mujoco
 import numpy as np
 import pytest
 from mujoco import rollout as mj_rollout
 
-from helpers import FIXTURES, evaluator, fixture_genomes
+from helpers import FIXTURES, evaluator, fixture_genomes, hot_model
 from nsmbs_jax.rollout import sensors
 from nsmbs_jax.rollout.native import NativeEvaluator
 
@@ -49,7 +47,8 @@ def test_actuator_forces_are_mujocos_own_bits():
     assert (np.abs(ctrls[:, 1]) > 0.05).any() and (np.abs(want[:, 2]) < 0.4).any()
 
 
-@pytest.mark.parametrize("actuator", ['<motor site="s" gear="1 0 0 0 0 0"/>', '<general joint="h1" dyntype="filter" dynprm="0.1"/>',
+@pytest.mark.parametrize("actuator", ['<motor site="s" gear="1 0 0 0 0 0"/>',
+                                      '<general joint="h1" dyntype="filter" dynprm="0.1"/>',
                                       '<general joint="h1" gaintype="affine" gainprm="1 1"/>'])
 def test_other_actuators_are_not_taken_from_the_state(actuator):
     xml = ARM.replace('<body><joint name="h1"', '<body><site name="s"/><joint name="h1"').replace(
@@ -78,23 +77,13 @@ def test_lean_rollout_gives_the_bits_of_all_sensors_in_c(robot):
     assert nat.parse(ref).touch.any()  # the hand reaches the mug in some episode
 
 
-def _hot(model):
-    """A copy with huge servo gains, which blows most episodes up within a few hundred steps."""
-    hot = copy.deepcopy(model)
-    hot.actuator_gainprm[:, 0] *= 1e7
-    hot.actuator_biasprm[:, 1] *= 1e7
-    hot.actuator_forcerange[:] *= 1e7
-    hot.dof_armature[:] = 0
-    return hot
-
-
 def test_a_blow_up_is_flagged_no_later_than_by_the_clock_sensor():
     """Unstable episodes (MuJoCo resets their state): the record taken partly from the state marks
     each one not finite from the same step as the sensors in C, or earlier (a reset inside a step
     shows in the state at once), and agrees bit for bit up to there."""
     ev = evaluator("kuka_iiwa14", "cube", "native")
     nat = NativeEvaluator(ev.scene, threads=2)
-    nat.model, nat.sim_model = _hot(nat.model), _hot(nat.sim_model)
+    nat.model, nat.sim_model = hot_model(nat.model), hot_model(nat.sim_model)
     g = np.random.default_rng(1).uniform(-1, 1, (4, ev.genome_size))
     ctrl = np.asarray(ev.controls(g)[0], np.float64)[:, :400]
     B, N, _ = ctrl.shape
