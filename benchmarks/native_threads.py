@@ -6,11 +6,13 @@ Variants:
   plain         the plain scene (no sensors), outputs allocated by each call (what ``nsmbs bench`` calls raw);
   plain-reuse   the plain scene, output arrays allocated once and reused (no fresh pages to fault in);
   sensor        the model the evaluator's C threads step (``NativeEvaluator.sim_model``: the scene with
-                the record's contact and frame sensors), outputs allocated by each call;
+                the record's contact and frame sensors, and its contact pairs listed on Kuka and
+                Baxter), outputs allocated by each call;
   sensor-reuse  the sensor scene, output arrays reused;
   sensor-pool   the sensor scene, output arrays reused and a thread pool kept across calls;
-  evaluator     what the native backend runs (``NativeEvaluator.rollout``: that model, then the
-                actuator-force and clock columns from the recorded state, on one Python thread).
+  evaluator     what the native backend runs (``NativeEvaluator.rollout``: that model, one episode per
+                ``mujoco.rollout`` call on a freshly reset ``MjData`` from a pool of Python threads, then
+                the actuator-force and clock columns from the recorded state, on one Python thread).
 
 Each row: median seconds, speed-up over the same variant on one thread, and the median ratio to
 ``plain`` at the same thread count (above 1 is faster than raw).

@@ -1,5 +1,6 @@
 """Where ours loses to raw ``mujoco.rollout`` on the native backend: the C rollout of the model our
-evaluator steps (the lean sensor model, ``NativeEvaluator.sim_model``) and everything else of ours
+evaluator steps (the lean sensor model, with the contact pairs listed on Kuka and Baxter:
+``NativeEvaluator.sim_model``; raw runs the scene as built, so this ratio can pass 1) and everything else of ours
 (controls, the actuator-force and clock columns from the state, parsing, outcome). Rounds in
 alternating order, medians of the per-round ratios (``nsmbs_jax.bench.alternating`` / ``pair_ratio``),
 and the medians in seconds of the parts that run once per batch on one Python thread (the state
@@ -35,7 +36,7 @@ def split(scene_key, batch, repeats, threads=1):
     state = raw(nat.sim_model)()[0]
     sd = nat.rollout(ctrl)
     rec = nat.parse(sd)
-    lean = nat.sim_model is not nat.model
+    lean = nat._lean
     columns = (lambda: sensors.state_columns(nat.model, ctrl, state, nat.initial_state)) if lean else (lambda: None)
     plain, sim, allc, full, cols, parse, outcome = alternating(
         [raw(ev.scene.model), raw(nat.sim_model), raw(nat.model), lambda: ev(g), columns, lambda: nat.parse(sd),

@@ -38,3 +38,18 @@ def hot_model(model):
     hot.actuator_forcerange[:] *= 1e7
     hot.dof_armature[:] = 0
     return hot
+
+
+def fresh_rollout(model, initial_state, ctrl, state=False):
+    """The slow, obvious reference of a batch: raw ``mujoco.rollout``, each episode alone on a new
+    ``MjData`` (so no sleep is carried from one episode into the next). Returns sensordata
+    [B, N, nsensordata], or the state [B, N, nstate] with ``state``."""
+    import mujoco
+    from mujoco import rollout as mj_rollout
+    B, N, _ = ctrl.shape
+    outs = []
+    for b in range(B):
+        st, sd = mj_rollout.rollout(model, [mujoco.MjData(model)], initial_state[None], ctrl[b:b + 1],
+                                    initial_warmstart=np.zeros((1, model.nv)))
+        outs.append(st if state else sd)
+    return np.concatenate(outs)

@@ -143,10 +143,11 @@ def test_unstable_episode_is_invalid_and_leaves_neighbours_alone():
     clean = ev(g)
     hot = hot_model(nat.model)
     ctrl, tg = ev._controls(jnp.asarray(g))
-    init = np.repeat(nat.initial_state[None], 3, 0)
-    datas = [mujoco.MjData(nat.model) for _ in range(2)]  # all sensors in C (nat._datas are the lean model's)
-    _, sd = mj_rollout.rollout([nat.model, hot, nat.model], datas, init, np.asarray(ctrl, np.float64),
-                               initial_warmstart=np.zeros((3, nat.model.nv)))
+    ctrl = np.asarray(ctrl, np.float64)
+    # all sensors in C, each episode on a new MjData (as the evaluator runs them: no sleep carried over)
+    sd = np.concatenate([mj_rollout.rollout(m, [mujoco.MjData(m)], nat.initial_state[None], ctrl[k:k + 1],
+                                            initial_warmstart=np.zeros((1, m.nv)))[1]
+                         for k, m in enumerate([nat.model, hot, nat.model])])
     out = ev._outcome(jax.tree.map(jnp.asarray, nat.parse(sd)), tg)
     assert not bool(out.valid[1]) and not np.asarray(out.masks)[1].any()
     for x, y in zip(jax.tree.leaves(clean), jax.tree.leaves(out)):

@@ -149,3 +149,54 @@ def test_bad_scene_options():
         SceneOptions(sleep="yes")
     with pytest.raises(InputError, match="timestep"):
         SceneOptions(timestep=0.0)
+
+
+# two multi-geom bodies that land on a table and on each other: contacts of several geom pairs of one
+# body pair, mixed geom types, and unequal friction, solref, solimp, solmix, margin, gap and priority
+PILE = """<mujoco><option timestep="0.004"/><worldbody>
+  <geom name="floor" type="plane" size="2 2 .1" contype="4" conaffinity="0"/>
+  <geom name="table" type="box" size=".4 .4 .02" pos="0 0 .3" contype="1" conaffinity="0" friction=".7 .01 .001"/>
+  <body name="a" pos="0 0 .42"><freejoint/>
+    <geom name="a_box" type="box" size=".05 .05 .05" contype="2" conaffinity="7" margin=".002"/>
+    <geom name="a_cap" type="capsule" fromto="-.06 0 -.05 .06 0 -.05" size=".02" contype="2" conaffinity="7"
+          solref=".03 1.2" solimp=".8 .9 .002 .4 3"/>
+  </body>
+  <body name="b" pos=".02 .01 .58"><freejoint/>
+    <geom name="b_sph" type="sphere" size=".04" pos=".03 0 0" contype="2" conaffinity="7" friction="1.3 .02 .0002" gap=".001"/>
+    <geom name="b_box" type="box" size=".04 .03 .03" pos="-.03 0 0" contype="2" conaffinity="7" priority="1" condim="4"/>
+  </body></worldbody></mujoco>"""
+
+
+def test_listed_contact_pairs_mix_parameters_and_order_contacts_as_mujoco_does():
+    """``list_contact_pairs`` on a pile of multi-geom bodies: one pair for each geom pair the filter lets
+    through, and a simulation whose contacts (geoms, order, the compiler's mix of the two geoms'
+    condim, friction, solref, solimp, margin and gap) and state keep the bits of the filtered model at
+    every step, while several contacts of one body pair coexist."""
+    from nsmbs_jax.scenes.compose import list_contact_pairs
+    spec = mujoco.MjSpec.from_string(PILE)
+    m = spec.compile()
+    listed = list_contact_pairs(spec, m).compile()
+    assert listed.npair == len(candidate_pairs(m)) == 12 and not listed.geom_contype.any()
+    d0, d1 = mujoco.MjData(m), mujoco.MjData(listed)
+    most, seen, fields = 0, set(), ("geom", "dim", "friction", "solref", "solimp", "includemargin", "dist", "pos", "frame")
+    for _ in range(300):
+        mujoco.mj_step(m, d0)
+        mujoco.mj_step(listed, d1)
+        n = d0.ncon
+        assert d1.ncon == n
+        for f in fields:
+            np.testing.assert_array_equal(getattr(d0.contact, f)[:n], getattr(d1.contact, f)[:n], err_msg=f)
+        np.testing.assert_array_equal(d0.qpos, d1.qpos)
+        seen |= {frozenset(m.geom(g).name for g in pair) for pair in d0.contact.geom[:n]}
+        bodies = np.sort(m.geom_bodyid[d0.contact.geom[:n]], axis=1)
+        most = max(most, int((bodies == [1, 2]).all(1).sum()))
+    assert most >= 2  # the two bodies touched through more than one contact at once
+    # contacts that mix unequal solref and solimp, priorities, friction and gap, and a margin
+    assert {frozenset(p) for p in [("a_cap", "table"), ("a_box", "b_box"), ("b_sph", "a_box")]} <= seen
+
+
+def test_listing_pairs_of_an_unnamed_geom_is_refused():
+    from nsmbs_jax.scenes.compose import list_contact_pairs
+    spec = mujoco.MjSpec.from_string(PILE.replace('name="b_sph" ', ""))
+    with pytest.raises(ValueError, match="has no name"):
+        list_contact_pairs(spec, spec.compile())

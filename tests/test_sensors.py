@@ -3,9 +3,8 @@ against MuJoCo's own sensors, bit for bit, and the fallback to sensors where tha
 import mujoco
 import numpy as np
 import pytest
-from mujoco import rollout as mj_rollout
 
-from helpers import FIXTURES, evaluator, fixture_genomes, hot_model
+from helpers import FIXTURES, evaluator, fixture_genomes, fresh_rollout, hot_model
 from nsmbs_jax.rollout import sensors
 from nsmbs_jax.rollout.native import NativeEvaluator
 
@@ -69,10 +68,7 @@ def test_lean_rollout_gives_the_bits_of_all_sensors_in_c(robot):
     if key in FIXTURES:
         g = np.concatenate([fixture_genomes(key), g])
     ctrl = np.asarray(ev.controls(g)[0], np.float64)
-    B, N, _ = ctrl.shape
-    ref = np.empty((B, N, nat.model.nsensordata))
-    mj_rollout.rollout(nat.model, [mujoco.MjData(nat.model)], np.repeat(nat.initial_state[None], B, 0), ctrl,
-                       initial_warmstart=np.zeros((B, nat.model.nv)), sensordata=ref)
+    ref = fresh_rollout(nat.model, nat.initial_state, ctrl)
     np.testing.assert_array_equal(nat.rollout(ctrl), ref)
     assert nat.parse(ref).touch.any()  # the hand reaches the mug in some episode
 
@@ -86,10 +82,7 @@ def test_a_blow_up_is_flagged_no_later_than_by_the_clock_sensor():
     nat.model, nat.sim_model = hot_model(nat.model), hot_model(nat.sim_model)
     g = np.random.default_rng(1).uniform(-1, 1, (4, ev.genome_size))
     ctrl = np.asarray(ev.controls(g)[0], np.float64)[:, :400]
-    B, N, _ = ctrl.shape
-    ref = np.empty((B, N, nat.model.nsensordata))
-    mj_rollout.rollout(nat.model, [mujoco.MjData(nat.model)], np.repeat(nat.initial_state[None], B, 0), ctrl,
-                       initial_warmstart=np.zeros((B, nat.model.nv)), sensordata=ref)
+    ref = fresh_rollout(nat.model, nat.initial_state, ctrl)
     new = nat.rollout(ctrl)
     a, b = nat.parse(ref).finite, nat.parse(new).finite
     assert not a[:, -1].all()  # something blew up, so the test is not vacuous
@@ -101,7 +94,7 @@ def test_without_state_forces_the_evaluator_runs_every_sensor_in_c(monkeypatch):
     monkeypatch.setattr(sensors, "forces_from_state", lambda m: False)
     ev = evaluator("baxter", "cube", "native")
     nat = NativeEvaluator(ev.scene, threads=2)
-    assert nat.sim_model is nat.model
+    assert nat.sim_model.nsensordata == nat.model.nsensordata  # every sensor runs in C
     ctrl = np.asarray(ev.controls(fixture_genomes("baxter/cube") if "baxter/cube" in FIXTURES else
                                   np.zeros((2, ev.genome_size)))[0], np.float64)
     np.testing.assert_array_equal(nat.rollout(ctrl), ev._native.rollout(ctrl))

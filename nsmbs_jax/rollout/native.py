@@ -3,11 +3,15 @@
 The record is read from MuJoCo sensors computed in C at every step (``rollout.sensors``), except the
 actuator forces and the clock, which come from the per-step state that the C rollout also records
 (``sensors.state_columns``, the same bits): with MuJoCo's sleeping on, each sensor costs a sleep
-check per stage and step, and these are most of the record's sensors.
+check per stage and step, and these are most of the record's sensors. Where the robot asks for it
+(``RobotSpec.listed_contacts``), the C threads step the scene with every contact pair listed and
+MuJoCo's broadphase off (``scenes.compose.list_contact_pairs``): the same contacts, in the same order.
 """
 from __future__ import annotations
 
+import itertools
 import os
+from concurrent.futures import ThreadPoolExecutor
 
 import mujoco
 import numpy as np
@@ -21,7 +25,11 @@ class NativeEvaluator:
     """Runs open-loop episodes of a scene with ``mujoco.rollout`` on ``threads`` C threads.
 
     Results are bit-identical whatever the thread count and batch size: every episode starts from
-    the same initial state with a zero warm start and runs alone on one thread.
+    the same initial state with a zero warm start, on an ``MjData`` reset just before it, and runs
+    alone on one thread. (The reset matters with MuJoCo's sleeping on: which trees sleep is not part
+    of the state that ``mujoco.rollout`` sets, so an episode run after another on the same ``MjData``
+    would start with the sleep of the one before. Each episode is therefore one ``mujoco.rollout``
+    call, from a pool of ``threads`` Python threads that release the GIL while it runs.)
     """
 
     def __init__(self, scene, threads: int | None = None, chunk: int = 256):
@@ -29,11 +37,16 @@ class NativeEvaluator:
         #: the record's sensor model: the layout of the ``sensordata`` that :meth:`rollout` returns
         self.model = sensors.sensor_model(scene)
         #: the model the C threads step: the lean sensor model where the actuator forces can be taken
-        #: from the state (``sensors.forces_from_state``), else the record's model itself
-        self.sim_model = sensors.sensor_model(scene, lean=True) if sensors.forces_from_state(self.model) else self.model
+        #: from the state (``sensors.forces_from_state``), with every contact pair listed where the
+        #: robot asks for it (``RobotSpec.listed_contacts``); else the record's model itself
+        self._lean = sensors.forces_from_state(self.model)
+        listed = scene.robot.listed_contacts
+        self.sim_model = (sensors.sensor_model(scene, lean=self._lean, listed=listed) if self._lean or listed
+                          else self.model)
         self.threads = max(1, threads or (os.cpu_count() or 1))
         self.chunk = chunk
         self._datas = [mujoco.MjData(self.sim_model) for _ in range(self.threads)]
+        self._pool = None
         d = mujoco.MjData(self.model)
         mujoco.mj_resetDataKeyframe(self.model, d, scene.start_key)
         self._spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
@@ -43,27 +56,53 @@ class NativeEvaluator:
     def rollout(self, ctrl: np.ndarray) -> np.ndarray:
         """ctrl [B, N, nu] -> sensordata [B, N, nsensordata] of the record's model (:attr:`model`), as if
         its sensors had all run in C (the C threads write the sensors they run straight into the array
-        when :attr:`sim_model` is the record's model)."""
+        when :attr:`sim_model` has all the record's sensors)."""
         ctrl = np.ascontiguousarray(ctrl, dtype=np.float64)
         B, N, _ = ctrl.shape
         sens = np.empty((B, N, self.model.nsensordata))
-        m, lean = self.sim_model, self.sim_model is not self.model
+        m, lean = self.sim_model, self._lean
         if lean:
             c0 = min(self.chunk, B)
             part = np.empty((c0, N, m.nsensordata))
             state = np.empty((c0, N, self.initial_state.size))
+        k = m.nsensordata
         for i in range(0, B, self.chunk):
             c = ctrl[i:i + self.chunk]
             nb = c.shape[0]
-            out = dict(sensordata=part[:nb], state=state[:nb]) if lean else dict(sensordata=sens[i:i + nb])
-            mj_rollout.rollout(m, self._datas[: max(1, min(self.threads, nb))],
-                               np.repeat(self.initial_state[None], nb, axis=0), c,
-                               initial_warmstart=np.zeros((nb, m.nv)), **out)
-            if lean:
-                k = m.nsensordata
-                sens[i:i + nb, :, :k] = part[:nb]
-                sensors.state_columns(self.model, c, state[:nb], self.initial_state, out=sens[i:i + nb, :, k:])
+            if not lean:
+                self._episodes(c, dict(sensordata=sens[i:i + nb]))
+                continue
+            done = sens[i:i + nb]
+
+            def columns(j, c=c, done=done):  # in the worker thread, while the others simulate
+                done[j, :, :k] = part[j]
+                sensors.state_columns(self.model, c[j:j + 1], state[j:j + 1], self.initial_state, out=done[j:j + 1, :, k:])
+            self._episodes(c, dict(sensordata=part[:nb], state=state[:nb]), columns)
         return sens
+
+    def _episodes(self, ctrl, out, then=None):
+        """Runs the episodes ``ctrl [nb, N, nu]`` into the arrays ``out`` (``mujoco.rollout`` outputs
+        [nb, N, ...]), one episode per call on a freshly reset ``MjData``, on up to ``threads`` threads;
+        ``then(j)`` runs on the same thread after episode j (numpy releases the GIL in its loops)."""
+        m, (nb, N, _) = self.sim_model, ctrl.shape
+        init, warm = self.initial_state[None], np.zeros((1, m.nv))
+        todo = itertools.count()
+
+        def work(d):
+            while (j := next(todo)) < nb:
+                mujoco.mj_resetData(m, d)  # a fresh sleep state (not part of mjSTATE_FULLPHYSICS)
+                mj_rollout.rollout([m], [d], init, ctrl[j:j + 1], nstep=N, skip_checks=True, initial_warmstart=warm,
+                                   **{k: v[j:j + 1] for k, v in out.items()})
+                if then is not None:
+                    then(j)
+        n = min(self.threads, nb)
+        if n == 1:
+            work(self._datas[0])
+            return
+        if self._pool is None:
+            self._pool = ThreadPoolExecutor(self.threads, thread_name_prefix="nsmbs-native")
+        for f in [self._pool.submit(work, d) for d in self._datas[:n]]:
+            f.result()
 
     def run(self, ctrl: np.ndarray) -> Record:
         """ctrl [B, N, nu] -> :class:`Record` of numpy arrays [B, N, ...]."""

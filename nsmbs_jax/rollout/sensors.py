@@ -21,19 +21,23 @@ import re
 import mujoco
 import numpy as np
 
+from ..scenes.compose import list_contact_pairs
 from ..scenes.objects import MUG_PARTS
 from .record import Record
 
 
 @functools.lru_cache(maxsize=32)
-def sensor_model(scene, lean: bool = False) -> mujoco.MjModel:
+def sensor_model(scene, lean: bool = False, listed: bool = False) -> mujoco.MjModel:
     """The scene's model with the record's sensors appended (same bodies, geoms and state size).
 
     ``lean``: only the contact and frame sensors, which come first in the full model's
     ``sensordata``. The actuator-force and clock sensors that follow them are left out: the native
     backend computes them from the recorded state (:func:`state_columns`), since with MuJoCo's
     sleeping on every sensor costs a sleep check per sensor stage and step (about 11 % of a step on
-    Kuka + cube, benchmarks/RESULTS.md session 16)."""
+    Kuka + cube, benchmarks/RESULTS.md session 16).
+
+    ``listed``: every contact pair listed and MuJoCo's broadphase off
+    (:func:`~nsmbs_jax.scenes.compose.list_contact_pairs`; the same contacts in the same order)."""
     m = scene.model
     body = lambda i: m.body(i).name
     hand, obj, robot, ee = body(scene.hand_root_body), body(scene.object_body), body(scene.robot_root_body), body(scene.ee_body)
@@ -51,7 +55,10 @@ def sensor_model(scene, lean: bool = False) -> mujoco.MjModel:
         s += ['<clock/>']
     xml = scene.spec.to_xml()
     xml = re.sub(r"</mujoco>\s*$", "<sensor>" + "".join(s) + "</sensor></mujoco>", xml)
-    return mujoco.MjSpec.from_string(xml).compile()
+    spec = mujoco.MjSpec.from_string(xml)
+    if listed:
+        list_contact_pairs(spec, m)
+    return spec.compile()
 
 
 def forces_from_state(model: mujoco.MjModel) -> bool:

@@ -338,3 +338,57 @@ def candidate_pairs(model: mujoco.MjModel) -> list[tuple[int, int]]:
         a, b = sorted((int(model.pair_geom1[k]), int(model.pair_geom2[k])))
         out.add((a, b))
     return sorted(out)
+
+
+def list_contact_pairs(spec: mujoco.MjSpec, model: mujoco.MjModel) -> mujoco.MjSpec:
+    """Turns ``spec``'s contact filter into explicit ``<pair>`` elements, in place, and returns it.
+
+    Every geom pair that the contype / conaffinity filter lets through (:func:`candidate_pairs`,
+    less the pairs already listed) gets a ``<pair>`` with the contact parameters MuJoCo mixes from
+    the two geoms for a filtered contact (:func:`mixed_contact`), and every geom's contype and
+    conaffinity become 0. MuJoCo then skips its broadphase, which pairs the world body (floor and
+    table) with every body at every step and tests each such body pair in its midphase, and tests the
+    listed pairs by bounding spheres alone. The pairs are added in the order MuJoCo's collision pass
+    would have produced their contacts (by body pair, then by geom pair with the lower geom type
+    first), so the contacts, and so the simulation, keep the same bits. ``model``: ``spec``
+    compiled, for the geom ids (its geoms must be named)."""
+    listed = {tuple(sorted((int(a), int(b)))) for a, b in zip(model.pair_geom1, model.pair_geom2)}
+    body, gtype = model.geom_bodyid, model.geom_type
+    order = []
+    for i, j in candidate_pairs(model):
+        if (i, j) in listed:
+            continue
+        a, b = (j, i) if gtype[j] < gtype[i] else (i, j)  # mj_collideGeoms puts the lower type first
+        order.append(((min(body[i], body[j]), max(body[i], body[j])), (a, b)))
+    for _, (a, b) in sorted(order):
+        n1, n2 = model.geom(a).name, model.geom(b).name
+        if not (n1 and n2):
+            raise ValueError(f"list_contact_pairs: geom {a if not n1 else b} has no name")
+        spec.add_pair(geomname1=n1, geomname2=n2, **mixed_contact(model, a, b))
+    for g in spec.geoms:
+        g.contype = g.conaffinity = 0
+    return spec
+
+
+def mixed_contact(model: mujoco.MjModel, g1: int, g2: int) -> dict:
+    """The contact parameters MuJoCo gives a filtered (not listed) contact of geoms ``g1`` and ``g2``,
+    as ``<pair>`` attributes: the geom of higher priority gives condim, friction, solref and solimp;
+    at equal priority condim and friction are the larger, solref and solimp the mean (or the smaller
+    solref where one is a direct one); margin and gap are the larger. Geoms with adhesion or a
+    surface velocity are refused (not mixed here)."""
+    m = model
+    for g in (g1, g2):
+        if m.geom_adhesion[g] != 0 or m.geom_surfacevel[g].any():
+            raise ValueError(f"mixed_contact: geom {m.geom(g).name or g} has adhesion or a surface velocity")
+    p1, p2 = m.geom_priority[g1], m.geom_priority[g2]
+    if p1 != p2:
+        g = g1 if p1 > p2 else g2
+        condim, fri, ref, imp = int(m.geom_condim[g]), m.geom_friction[g], m.geom_solref[g], m.geom_solimp[g]
+    else:
+        r1, r2 = m.geom_solref[g1], m.geom_solref[g2]
+        condim = int(max(m.geom_condim[g1], m.geom_condim[g2]))
+        fri = np.maximum(m.geom_friction[g1], m.geom_friction[g2])
+        ref = 0.5 * r1 + (1 - 0.5) * r2 if r1[0] > 0 and r2[0] > 0 else np.minimum(r1, r2)
+        imp = 0.5 * m.geom_solimp[g1] + (1 - 0.5) * m.geom_solimp[g2]
+    return dict(condim=condim, friction=[fri[0], fri[0], fri[1], fri[2], fri[2]], solref=list(ref), solimp=list(imp),
+                margin=float(max(m.geom_margin[g1], m.geom_margin[g2])), gap=float(max(m.geom_gap[g1], m.geom_gap[g2])))

@@ -49,6 +49,12 @@ class RobotSpec:
       table_center, table_size: table top centre (x, y, z of the top surface) and full size (x, y).
       object_xy: where the object stands on the table (world x, y).
       cannot_grasp: objects this robot is known not to hold, with the reason.
+      listed_contacts: whether the native backend steps the scene with every contact pair listed
+        (:func:`~nsmbs_jax.scenes.compose.list_contact_pairs`, the same bits): 11 to 18 % fewer
+        instructions a step on Kuka and Baxter, whose links come near the table only now and then.
+        Pepper's hand works just above the table, where the pairs' bounding spheres pass more
+        capsule-table tests to the narrow phase than MuJoCo's oriented boxes do (benchmarks/RESULTS.md,
+        session 17), so it keeps the broadphase.
     """
 
     name: str
@@ -71,6 +77,7 @@ class RobotSpec:
     allowed_self_contacts: tuple[tuple[str, str], ...] = ()
     cannot_grasp: dict = field(default_factory=dict)
     description: str = ""
+    listed_contacts: bool = True
 
     @property
     def urdf_path(self) -> str:
@@ -162,6 +169,7 @@ ROBOTS: dict[str, RobotSpec] = {
             (("LForeArm", "l_wrist"), ("Tibia", "torso", "Head", "right_arm_static")),
         ),
         episode_s=6.25,
+        listed_contacts=False,
         base_pos=(0.0, 0.0, 0.0),
         table_center=(0.37, 0.15, 0.60),
         table_size=(0.4, 0.8),
