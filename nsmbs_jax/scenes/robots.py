@@ -51,7 +51,8 @@ class RobotSpec:
       cannot_grasp: objects this robot is known not to hold, with the reason.
       listed_contacts: whether the native backend steps the scene with every contact pair listed
         (:func:`~nsmbs_jax.scenes.compose.list_contact_pairs`, the same bits): 11 to 18 % fewer
-        instructions a step on Kuka and Baxter, whose links come near the table only now and then.
+        instructions a step on 9 of Kuka's and Baxter's 10 scenes (Kuka + mug, 214 pairs: 1 % more),
+        whose links come near the table only now and then.
         Pepper's hand works just above the table, where the pairs' bounding spheres pass more
         capsule-table tests to the narrow phase than MuJoCo's oriented boxes do (benchmarks/RESULTS.md,
         session 17), so it keeps the broadphase.
