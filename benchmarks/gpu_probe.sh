@@ -31,7 +31,8 @@
 #             alone at 500 worlds (search_split.py --only rollout, whole episodes), then the 10-seed
 #             generation at the fastest k and at 1 (not with UNROLL_SEARCH=0)
 #       cputhreads the native backend's C rollouts at $CTHREADS threads on the host's CPU
-#             (benchmarks/native_threads.py): plain vs sensor model, fresh vs reused outputs, thread pool
+#             (benchmarks/native_threads.py): plain vs sensor model, fresh vs reused outputs, thread pool,
+#             per-episode raw; $CVARIANTS picks some of them
 #       setup only the installs (and keeping .wpa's part for the next call)
 # Each part has its own timeout (env *_TIMEOUT) so that a call ends inside the device's 600 s.
 set -u
@@ -179,7 +180,7 @@ print(min(r, key=lambda x: x['rollout_s'])['warp_unroll'] if r else 1)")
     ;;
   cputhreads)
     JAX_PLATFORMS=cpu timeout ${CT_TIMEOUT:-400} python3 benchmarks/native_threads.py kuka_iiwa14/cube --batch ${CBATCH:-64} \
-      --threads ${CTHREADS:-1 2 4 8} --repeats ${REPEATS:-5} 2>&1 | grep -v -i warning | tee -a "$OUT/cputhreads.md"
+      --threads ${CTHREADS:-1 2 4 8} --repeats ${REPEATS:-5} ${CVARIANTS:+--variants $CVARIANTS} 2>&1 | grep -v -i warning | tee -a "$OUT/cputhreads.md"
     ;;
   setup)
     ;;

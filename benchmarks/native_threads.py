@@ -5,19 +5,22 @@ alternating rounds of one process.
 Variants:
   plain         the plain scene (no sensors), outputs allocated by each call (what ``nsmbs bench`` calls raw);
   plain-reuse   the plain scene, output arrays allocated once and reused (no fresh pages to fault in);
+  plain-fresh   the plain scene, each episode its own call on a freshly reset ``MjData`` from a pool of
+                Python threads (``bench.raw_fresh_rollout``: what ``nsmbs bench`` calls raw fresh);
   sensor        the model the evaluator's C threads step (``NativeEvaluator.sim_model``: the scene with
                 the record's contact and frame sensors, and its contact pairs listed on Kuka and
                 Baxter), outputs allocated by each call;
   sensor-reuse  the sensor scene, output arrays reused;
   sensor-pool   the sensor scene, output arrays reused and a thread pool kept across calls;
   evaluator     what the native backend runs (``NativeEvaluator.rollout``: that model, one episode per
-                ``mujoco.rollout`` call on a freshly reset ``MjData`` from a pool of Python threads, then
-                the actuator-force and clock columns from the recorded state, on one Python thread).
+                ``mujoco.rollout`` call on a freshly reset ``MjData`` from a pool of Python threads, each
+                thread computing its episode's actuator-force and clock columns from the recorded state).
 
 Each row: median seconds, speed-up over the same variant on one thread, and the median ratio to
 ``plain`` at the same thread count (above 1 is faster than raw).
 
     python benchmarks/native_threads.py kuka_iiwa14/cube --batch 64 --threads 1 2 4 8 --repeats 5
+    python benchmarks/native_threads.py kuka_iiwa14/cube --variants plain plain-fresh evaluator
 """
 import argparse
 import statistics
@@ -26,19 +29,22 @@ import mujoco
 import numpy as np
 from mujoco import rollout as mj_rollout
 
-from nsmbs_jax.bench import alternating, pair_ratio, raw_rollout
+from nsmbs_jax.bench import alternating, pair_ratio, raw_fresh_rollout, raw_rollout
 from nsmbs_jax.evaluate import make_evaluator
 
-VARIANTS = ("plain", "plain-reuse", "sensor", "sensor-reuse", "sensor-pool", "evaluator")
+VARIANTS = ("plain", "plain-reuse", "plain-fresh", "sensor", "sensor-reuse", "sensor-pool", "evaluator")
 
 
-def timers(ctrl, threads, scene_key):
+def timers(ctrl, threads, scene_key, variants=VARIANTS):
     ev = make_evaluator(*scene_key.split("/"), "native", threads=threads)
     B, N, _ = ctrl.shape
     init = np.repeat(ev._native.initial_state[None], B, 0)
     out = {}
-    for name in VARIANTS[:-1]:
+    for name in [v for v in variants if v != "evaluator"]:
         model = ev.scene.model if name.startswith("plain") else ev._native.sim_model  # the model our C threads step
+        if name == "plain-fresh":
+            out[name] = raw_fresh_rollout(model, init, ctrl, threads)
+            continue
         kw = {}
         if name.endswith(("reuse", "pool")):
             nstate = mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_FULLPHYSICS)
@@ -48,7 +54,8 @@ def timers(ctrl, threads, scene_key):
         if name.endswith("pool"):
             kw["run"] = mj_rollout.Rollout(nthread=threads if threads > 1 else 0).rollout
         out[name] = raw_rollout(model, init, ctrl, threads, **kw)
-    out["evaluator"] = lambda: ev._native.rollout(ctrl)
+    if "evaluator" in variants:
+        out["evaluator"] = lambda: ev._native.rollout(ctrl)
     return out
 
 
@@ -58,14 +65,17 @@ def main():
     p.add_argument("--batch", type=int, default=64)
     p.add_argument("--threads", type=int, nargs="+", default=[1, 2])
     p.add_argument("--repeats", type=int, default=5)
+    p.add_argument("--variants", nargs="+", choices=VARIANTS, default=list(VARIANTS),
+                   help="which to time (plain always, the ratios' reference)")
     a = p.parse_args()
     ev = make_evaluator(*a.scene.split("/"), "native", threads=1)
     g = np.random.default_rng(0).uniform(-1, 1, (a.batch, ev.genome_size))
     ctrl = np.ascontiguousarray(np.asarray(ev.controls(g)[0]), dtype=np.float64)
     print(f"{a.scene}: batch {a.batch}, {ctrl.shape[1]} steps, nsensordata {ev._native.model.nsensordata}, "
           f"nstate {mujoco.mj_stateSize(ev.scene.model, mujoco.mjtState.mjSTATE_FULLPHYSICS)}", flush=True)
-    fns = {th: timers(ctrl, th, a.scene) for th in a.threads}
-    flat = [(th, name) for th in a.threads for name in VARIANTS]
+    variants = [v for v in VARIANTS if v == "plain" or v in a.variants]
+    fns = {th: timers(ctrl, th, a.scene, variants) for th in a.threads}
+    flat = [(th, name) for th in a.threads for name in variants]
     for f in fns.values():  # one call each first: thread pools, first-touch of reused buffers
         for fn in f.values():
             fn()

@@ -5,7 +5,10 @@
 
 For each scene x backend x batch: evaluations/s and physics steps/s at the reference episode length
 (compile time apart), and - native - the same controls through raw ``mujoco.rollout`` on the plain
-scene model (no sensors, nothing of ours) in the same process: ``ratio_to_raw``. Then the search
+scene model (no sensors, nothing of ours) in the same process: ``ratio_to_raw``. That call runs each
+thread's share of the batch on one ``MjData``, so an episode starts with the sleep of the one before
+(which trees sleep is not part of the state it sets); ``ratio_to_raw_fresh`` is against raw
+``mujoco.rollout`` called once per episode on a freshly reset ``MjData``, as ours runs them. Then the search
 overhead of one paper-size generation (mu 100, lambda 50) and an end-to-end NSMBS run.
 Medians of ``--repeats`` timings; ours and raw are interleaved in pairs of alternating order, and the
 ratio is the median of the per-pair ratios, so it survives a noisy machine.
@@ -58,6 +61,41 @@ def raw_rollout(model, init, ctrl, threads=1, **kw):
     return lambda: run(model, data, init, ctrl, initial_warmstart=warm, **kw)
 
 
+def raw_fresh_rollout(model, init, ctrl, threads=1):
+    """A callable that runs ``ctrl [B, N, nu]`` through raw ``mujoco.rollout``, each episode its own call
+    on an ``MjData`` that ``mj_resetData`` has just reset, on ``threads`` Python threads (the GIL is
+    released in the call); it returns the state [B, N, nstate]. Nothing of ours is in it: the plain
+    scene model, no sensors, no listed pairs; only the episodes are kept apart as ours keeps them."""
+    import itertools
+    from concurrent.futures import ThreadPoolExecutor
+
+    import mujoco
+    from mujoco import rollout as mj_rollout
+    ctrl = np.ascontiguousarray(ctrl, np.float64)
+    init = np.ascontiguousarray(init, np.float64)
+    (B, N, _), S = ctrl.shape, init.shape[1]
+    data = [mujoco.MjData(model) for _ in range(threads)]
+    pool = ThreadPoolExecutor(threads) if threads > 1 else None
+    warm = np.zeros((1, model.nv))
+
+    def call():
+        state, sens = np.empty((B, N, S)), np.empty((B, N, model.nsensordata))
+        todo = itertools.count()
+
+        def work(d):
+            while (j := next(todo)) < B:
+                mujoco.mj_resetData(model, d)
+                mj_rollout.rollout([model], [d], init[j:j + 1], ctrl[j:j + 1], nstep=N, skip_checks=True,
+                                   initial_warmstart=warm, state=state[j:j + 1], sensordata=sens[j:j + 1])
+        if pool is None:
+            work(data[0])
+        else:
+            for f in [pool.submit(work, d) for d in data]:
+                f.result()
+        return state
+    return call
+
+
 def bench_native(scene_key, batch, threads, repeats, steps=None, sleep=True):
     """Native evaluations/s at one batch size and thread count, with raw ``mujoco.rollout`` on the same
     scene model (``sleep``: MuJoCo's sleeping, on both) interleaved, and the ratio."""
@@ -75,12 +113,14 @@ def bench_native(scene_key, batch, threads, repeats, steps=None, sleep=True):
     N = ctrl.shape[1]
     init = np.repeat(ev._native.initial_state[None], batch, 0)  # sensors add no state: same start for both
     ev(g[:2])  # warm the jitted control/outcome functions
-    raw, ours = alternating([raw_rollout(ev.scene.model, init, ctrl, threads),  # the plain scene: no sensors
-                             lambda: ev._native.run(ctrl) if steps else ev(g)], repeats)
-    t_o, t_r = statistics.median(ours), statistics.median(raw)
+    raw, fresh, ours = alternating([raw_rollout(ev.scene.model, init, ctrl, threads),  # the plain scene: no sensors
+                                    raw_fresh_rollout(ev.scene.model, init, ctrl, threads),
+                                    lambda: ev._native.run(ctrl) if steps else ev(g)], repeats)
+    t_o, t_r, t_f = (statistics.median(t) for t in (ours, raw, fresh))
     return {"scene": scene_key, "backend": "native", "batch": batch, "threads": threads, "device": _device(),
             "sleep": sleep, "steps": N, "evals_per_s": batch / t_o, "steps_per_s": batch * N / t_o, "raw_steps_per_s": batch * N / t_r,
-            "ratio_to_raw": pair_ratio(raw, ours), "compile_s": 0.0, "evals_per_s_per_thread": batch / t_o / threads}
+            "ratio_to_raw": pair_ratio(raw, ours), "raw_fresh_steps_per_s": batch * N / t_f,
+            "ratio_to_raw_fresh": pair_ratio(fresh, ours), "compile_s": 0.0, "evals_per_s_per_thread": batch / t_o / threads}
 
 
 def _options(iterations=None, ls_iterations=None, timestep=None, sleep=True):
@@ -187,7 +227,8 @@ def _warp_graphs(backend):
 
 
 def markdown(rows):
-    keys = ["scene", "backend", "batch", "threads", "solver", "timestep", "sleep", "evals_per_s", "steps_per_s", "raw_steps_per_s", "ratio_to_raw", "compile_s"]
+    keys = ["scene", "backend", "batch", "threads", "solver", "timestep", "sleep", "evals_per_s", "steps_per_s", "raw_steps_per_s", "ratio_to_raw",
+            "ratio_to_raw_fresh", "compile_s"]
     out = ["| " + " | ".join(keys) + " |", "|" + "---|" * len(keys)]
     for r in rows:
         if "batch" not in r:

@@ -34,6 +34,24 @@ def test_benchmark_runs_tiny(tmp_path):
             assert k in r
         assert r["steps"] == 20 and r["steps_per_s"] > 0 and r["ratio_to_raw"] > 0
     assert rows[0]["sleep"] is True  # native: MuJoCo's sleeping, on for ours and raw alike
+    assert rows[0]["ratio_to_raw_fresh"] > 0 and rows[0]["raw_fresh_steps_per_s"] > 0
+
+
+def test_raw_fresh_keeps_episodes_apart():
+    """The benchmark's two raw ceilings on Kuka + sphere's good grasp then its near miss: the per-episode
+    one gives each episode's bits as if run alone (a new ``MjData`` each), at 1 and 2 threads, so it
+    times the physics ours runs; the plain one (one ``MjData`` a thread) carries the grasp's sleep
+    into the near miss."""
+    from helpers import evaluator, fixture_genomes, fresh_rollout
+    from nsmbs_jax.bench import raw_fresh_rollout, raw_rollout
+    ev = evaluator("kuka_iiwa14", "sphere", "native")
+    m, init = ev.scene.model, ev._native.initial_state
+    ctrl = np.asarray(ev.controls(fixture_genomes("kuka_iiwa14/sphere"))[0], np.float64)
+    inits = np.repeat(init[None], 2, 0)
+    want = fresh_rollout(m, init, ctrl, state=True)
+    for threads in (1, 2):
+        np.testing.assert_array_equal(raw_fresh_rollout(m, inits, ctrl, threads)(), want)
+    assert not np.array_equal(raw_rollout(m, inits, ctrl, 1)()[0][1], want[1])
 
 
 def test_sleep_gain_runs_tiny(tmp_path):
