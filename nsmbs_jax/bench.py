@@ -64,34 +64,23 @@ def raw_rollout(model, init, ctrl, threads=1, **kw):
 def raw_fresh_rollout(model, init, ctrl, threads=1):
     """A callable that runs ``ctrl [B, N, nu]`` through raw ``mujoco.rollout``, each episode its own call
     on an ``MjData`` that ``mj_resetData`` has just reset, on ``threads`` Python threads (the GIL is
-    released in the call); it returns the state [B, N, nstate]. Nothing of ours is in it: the plain
-    scene model, no sensors, no listed pairs; only the episodes are kept apart as ours keeps them."""
-    import itertools
+    released in the call; ``rollout.native.run_episodes``); it returns the state [B, N, nstate].
+    Nothing else of ours is in it: the plain scene model, no sensors, no listed pairs; only the
+    episodes are kept apart as ours keeps them."""
     from concurrent.futures import ThreadPoolExecutor
 
     import mujoco
-    from mujoco import rollout as mj_rollout
+
+    from .rollout.native import run_episodes
     ctrl = np.ascontiguousarray(ctrl, np.float64)
     init = np.ascontiguousarray(init, np.float64)
     (B, N, _), S = ctrl.shape, init.shape[1]
     data = [mujoco.MjData(model) for _ in range(threads)]
     pool = ThreadPoolExecutor(threads) if threads > 1 else None
-    warm = np.zeros((1, model.nv))
 
     def call():
-        state, sens = np.empty((B, N, S)), np.empty((B, N, model.nsensordata))
-        todo = itertools.count()
-
-        def work(d):
-            while (j := next(todo)) < B:
-                mujoco.mj_resetData(model, d)
-                mj_rollout.rollout([model], [d], init[j:j + 1], ctrl[j:j + 1], nstep=N, skip_checks=True,
-                                   initial_warmstart=warm, state=state[j:j + 1], sensordata=sens[j:j + 1])
-        if pool is None:
-            work(data[0])
-        else:
-            for f in [pool.submit(work, d) for d in data]:
-                f.result()
+        state = np.empty((B, N, S))
+        run_episodes(model, data, init, ctrl, dict(state=state, sensordata=np.empty((B, N, model.nsensordata))), pool)
         return state
     return call
 

@@ -81,28 +81,11 @@ class NativeEvaluator:
         return sens
 
     def _episodes(self, ctrl, out, then=None):
-        """Runs the episodes ``ctrl [nb, N, nu]`` into the arrays ``out`` (``mujoco.rollout`` outputs
-        [nb, N, ...]), one episode per call on a freshly reset ``MjData``, on up to ``threads`` threads;
-        ``then(j)`` runs on the same thread after episode j (numpy releases the GIL in its loops)."""
-        m, (nb, N, _) = self.sim_model, ctrl.shape
-        init, warm = self.initial_state[None], np.zeros((1, m.nv))
-        todo = itertools.count()
-
-        def work(d):
-            while (j := next(todo)) < nb:
-                mujoco.mj_resetData(m, d)  # a fresh sleep state (not part of mjSTATE_FULLPHYSICS)
-                mj_rollout.rollout([m], [d], init, ctrl[j:j + 1], nstep=N, skip_checks=True, initial_warmstart=warm,
-                                   **{k: v[j:j + 1] for k, v in out.items()})
-                if then is not None:
-                    then(j)
-        n = min(self.threads, nb)
-        if n == 1:
-            work(self._datas[0])
-            return
-        if self._pool is None:
+        """:func:`run_episodes` of :attr:`sim_model` from :attr:`initial_state`, on this evaluator's
+        ``MjData`` and thread pool."""
+        if self._pool is None and min(self.threads, ctrl.shape[0]) > 1:
             self._pool = ThreadPoolExecutor(self.threads, thread_name_prefix="nsmbs-native")
-        for f in [self._pool.submit(work, d) for d in self._datas[:n]]:
-            f.result()
+        run_episodes(self.sim_model, self._datas, self.initial_state[None], ctrl, out, self._pool, then)
 
     def run(self, ctrl: np.ndarray) -> Record:
         """ctrl [B, N, nu] -> :class:`Record` of numpy arrays [B, N, ...]."""
@@ -110,3 +93,29 @@ class NativeEvaluator:
 
     def parse(self, sd: np.ndarray) -> Record:
         return sensors.parse(self.scene, self.model, sd)
+
+
+def run_episodes(model, datas, init, ctrl, out, pool=None, then=None):
+    """Runs the episodes ``ctrl [nb, N, nu]`` of ``model`` from ``init [nb or 1, nstate]`` with a zero
+    warm start into the arrays ``out`` (``mujoco.rollout`` outputs [nb, N, ...]), one episode per
+    call on a freshly reset ``MjData`` (which trees sleep is not part of the state that
+    ``mujoco.rollout`` sets), each of ``datas`` on a thread of ``pool`` (or all on this thread when
+    there is no pool or one episode); ``then(j)`` runs on the same thread after episode j (numpy
+    releases the GIL in its loops)."""
+    (nb, N, _), one = ctrl.shape, init.shape[0] == 1
+    warm = np.zeros((1, model.nv))
+    todo = itertools.count()
+
+    def work(d):
+        while (j := next(todo)) < nb:
+            mujoco.mj_resetData(model, d)
+            mj_rollout.rollout([model], [d], init if one else init[j:j + 1], ctrl[j:j + 1], nstep=N, skip_checks=True,
+                               initial_warmstart=warm, **{k: v[j:j + 1] for k, v in out.items()})
+            if then is not None:
+                then(j)
+    n = min(len(datas), nb)
+    if pool is None or n == 1:
+        work(datas[0])
+        return
+    for f in [pool.submit(work, d) for d in datas[:n]]:
+        f.result()

@@ -388,7 +388,7 @@ def mixed_contact(model: mujoco.MjModel, g1: int, g2: int) -> dict:
         r1, r2 = m.geom_solref[g1], m.geom_solref[g2]
         condim = int(max(m.geom_condim[g1], m.geom_condim[g2]))
         fri = np.maximum(m.geom_friction[g1], m.geom_friction[g2])
-        ref = 0.5 * r1 + (1 - 0.5) * r2 if r1[0] > 0 and r2[0] > 0 else np.minimum(r1, r2)
-        imp = 0.5 * m.geom_solimp[g1] + (1 - 0.5) * m.geom_solimp[g2]
+        ref = 0.5 * r1 + 0.5 * r2 if r1[0] > 0 and r2[0] > 0 else np.minimum(r1, r2)
+        imp = 0.5 * m.geom_solimp[g1] + 0.5 * m.geom_solimp[g2]
     return dict(condim=condim, friction=[fri[0], fri[0], fri[1], fri[2], fri[2]], solref=list(ref), solimp=list(imp),
                 margin=float(max(m.geom_margin[g1], m.geom_margin[g2])), gap=float(max(m.geom_gap[g1], m.geom_gap[g2])))
