@@ -14,7 +14,9 @@ Variants:
   sensor-pool   the sensor scene, output arrays reused and a thread pool kept across calls;
   evaluator     what the native backend runs (``NativeEvaluator.rollout``: that model, one episode per
                 ``mujoco.rollout`` call on a freshly reset ``MjData`` from a pool of Python threads, each
-                thread computing its episode's actuator-force and clock columns from the recorded state).
+                thread computing its episode's actuator-force and clock columns from the recorded state);
+  evaluation    a whole native evaluation of the genomes (``Evaluator.__call__``: controls, that rollout,
+                the record's parse and the outcome), what ``nsmbs bench`` times as ours.
 
 Each row: median seconds, speed-up over the same variant on one thread, and the median ratio to
 ``plain`` at the same thread count (above 1 is faster than raw).
@@ -32,15 +34,15 @@ from mujoco import rollout as mj_rollout
 from nsmbs_jax.bench import alternating, pair_ratio, raw_fresh_rollout, raw_rollout
 from nsmbs_jax.evaluate import make_evaluator
 
-VARIANTS = ("plain", "plain-reuse", "plain-fresh", "sensor", "sensor-reuse", "sensor-pool", "evaluator")
+VARIANTS = ("plain", "plain-reuse", "plain-fresh", "sensor", "sensor-reuse", "sensor-pool", "evaluator", "evaluation")
 
 
-def timers(ctrl, threads, scene_key, variants=VARIANTS):
+def timers(genomes, ctrl, threads, scene_key, variants=VARIANTS):
     ev = make_evaluator(*scene_key.split("/"), "native", threads=threads)
     B, N, _ = ctrl.shape
     init = np.repeat(ev._native.initial_state[None], B, 0)
     out = {}
-    for name in [v for v in variants if v != "evaluator"]:
+    for name in [v for v in variants if v not in ("evaluator", "evaluation")]:
         model = ev.scene.model if name.startswith("plain") else ev._native.sim_model  # the model our C threads step
         if name == "plain-fresh":
             out[name] = raw_fresh_rollout(model, init, ctrl, threads)
@@ -56,6 +58,8 @@ def timers(ctrl, threads, scene_key, variants=VARIANTS):
         out[name] = raw_rollout(model, init, ctrl, threads, **kw)
     if "evaluator" in variants:
         out["evaluator"] = lambda: ev._native.rollout(ctrl)
+    if "evaluation" in variants:
+        out["evaluation"] = lambda: ev(genomes)
     return out
 
 
@@ -74,7 +78,7 @@ def main():
     print(f"{a.scene}: batch {a.batch}, {ctrl.shape[1]} steps, nsensordata {ev._native.model.nsensordata}, "
           f"nstate {mujoco.mj_stateSize(ev.scene.model, mujoco.mjtState.mjSTATE_FULLPHYSICS)}", flush=True)
     variants = [v for v in VARIANTS if v == "plain" or v in a.variants]
-    fns = {th: timers(ctrl, th, a.scene, variants) for th in a.threads}
+    fns = {th: timers(g, ctrl, th, a.scene, variants) for th in a.threads}
     flat = [(th, name) for th in a.threads for name in variants]
     for f in fns.values():  # one call each first: thread pools, first-touch of reused buffers
         for fn in f.values():

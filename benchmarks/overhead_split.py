@@ -37,7 +37,7 @@ def split(scene_key, batch, repeats, threads=1):
     sd = nat.rollout(ctrl)
     rec = nat.parse(sd)
     lean = nat._lean
-    columns = (lambda: sensors.state_columns(nat.model, ctrl, state, nat.initial_state)) if lean else (lambda: None)
+    columns = (lambda c=sensors.StateColumns(nat.model): c(ctrl, state, nat.initial_state)) if lean else (lambda: None)
     plain, sim, allc, full, cols, parse, outcome = alternating(
         [raw(ev.scene.model), raw(nat.sim_model), raw(nat.model), lambda: ev(g), columns, lambda: nat.parse(sd),
          lambda: jax.block_until_ready(ev._in_chunks(ev._outcome, rec, np.asarray(tg)))], repeats)

@@ -10,8 +10,11 @@ thread's share of the batch on one ``MjData``, so an episode starts with the sle
 (which trees sleep is not part of the state it sets); ``ratio_to_raw_fresh`` is against raw
 ``mujoco.rollout`` called once per episode on a freshly reset ``MjData``, as ours runs them. Then the search
 overhead of one paper-size generation (mu 100, lambda 50) and an end-to-end NSMBS run.
-Medians of ``--repeats`` timings; ours and raw are interleaved in pairs of alternating order, and the
-ratio is the median of the per-pair ratios, so it survives a noisy machine.
+Medians of ``--repeats`` timings; ours and raw are interleaved in rounds of alternating order, and the
+ratio is the median of the per-round ratios, so it survives a noisy machine; ``ratio_to_raw_quartiles``
+gives their first and third quartiles, the host's noise in that row, and ``ratio_to_raw_best`` the ratio
+of the fastest rounds (a busy neighbour only ever adds time, so the fastest round of each is the
+nearest to its unloaded cost).
 """
 from __future__ import annotations
 
@@ -47,6 +50,17 @@ def alternating(timers, repeats):
 def pair_ratio(a, b):
     """Median over rounds of a[i] / b[i]: a ratio that survives a noisy machine."""
     return statistics.median(x / y for x, y in zip(a, b))
+
+
+def pair_quartiles(a, b):
+    """First and third quartiles over rounds of a[i] / b[i] (the spread behind :func:`pair_ratio`: a
+    row whose quartiles straddle a target says more about the host than about the code); ``None``
+    with fewer than two rounds."""
+    r = [x / y for x, y in zip(a, b)]
+    if len(r) < 2:
+        return None
+    q = statistics.quantiles(r, n=4, method="inclusive")
+    return [q[0], q[2]]
 
 
 def raw_rollout(model, init, ctrl, threads=1, **kw):
@@ -102,13 +116,15 @@ def bench_native(scene_key, batch, threads, repeats, steps=None, sleep=True):
     N = ctrl.shape[1]
     init = np.repeat(ev._native.initial_state[None], batch, 0)  # sensors add no state: same start for both
     ev(g[:2])  # warm the jitted control/outcome functions
-    raw, fresh, ours = alternating([raw_rollout(ev.scene.model, init, ctrl, threads),  # the plain scene: no sensors
-                                    raw_fresh_rollout(ev.scene.model, init, ctrl, threads),
-                                    lambda: ev._native.run(ctrl) if steps else ev(g)], repeats)
+    # ours in the middle: in every round (a b c, then c b a) it runs next to each ceiling
+    raw, ours, fresh = alternating([raw_rollout(ev.scene.model, init, ctrl, threads),  # the plain scene: no sensors
+                                    lambda: ev._native.run(ctrl) if steps else ev(g),
+                                    raw_fresh_rollout(ev.scene.model, init, ctrl, threads)], repeats)
     t_o, t_r, t_f = (statistics.median(t) for t in (ours, raw, fresh))
     return {"scene": scene_key, "backend": "native", "batch": batch, "threads": threads, "device": _device(),
             "sleep": sleep, "steps": N, "evals_per_s": batch / t_o, "steps_per_s": batch * N / t_o, "raw_steps_per_s": batch * N / t_r,
-            "ratio_to_raw": pair_ratio(raw, ours), "raw_fresh_steps_per_s": batch * N / t_f,
+            "ratio_to_raw": pair_ratio(raw, ours), "ratio_to_raw_quartiles": pair_quartiles(raw, ours),
+            "ratio_to_raw_best": min(raw) / min(ours), "raw_fresh_steps_per_s": batch * N / t_f,
             "ratio_to_raw_fresh": pair_ratio(fresh, ours), "compile_s": 0.0, "evals_per_s_per_thread": batch / t_o / threads}
 
 
@@ -217,7 +233,7 @@ def _warp_graphs(backend):
 
 def markdown(rows):
     keys = ["scene", "backend", "batch", "threads", "solver", "timestep", "sleep", "evals_per_s", "steps_per_s", "raw_steps_per_s", "ratio_to_raw",
-            "ratio_to_raw_fresh", "compile_s"]
+            "ratio_to_raw_quartiles", "ratio_to_raw_best", "ratio_to_raw_fresh", "compile_s"]
     out = ["| " + " | ".join(keys) + " |", "|" + "---|" * len(keys)]
     for r in rows:
         if "batch" not in r:
@@ -234,6 +250,8 @@ def markdown(rows):
 def _f(v):
     if v is None:
         return "-"
+    if isinstance(v, list):
+        return " to ".join(_f(x) for x in v)
     if isinstance(v, float):
         return f"{v:,.3g}" if abs(v) < 100 else f"{v:,.0f}"
     return str(v)

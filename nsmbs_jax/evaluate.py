@@ -154,11 +154,13 @@ class Evaluator:
         if self.backend == "native":
             ctrl, tg = self.controls(g)
             rec = self._native.run(np.asarray(ctrl))
-            return self._in_chunks(self._outcome, rec, np.asarray(tg))
-        out = self._jit_pure(jnp.asarray(g, jnp.float32))
-        # Synchronous, like the native path: jaxlib 0.10's CPU client hangs for good when a process
-        # exits while a dispatched rollout is still running, which an unread result would allow.
-        # (Inside a search the evaluation is ``pure`` under the search's own jit, not this call.)
+            out = self._in_chunks(self._outcome, rec, np.asarray(tg))
+        else:
+            out = self._jit_pure(jnp.asarray(g, jnp.float32))
+        # Synchronous on both paths (the outcome is jitted, so jax would return before it is computed):
+        # a timing of this call covers the whole evaluation, and jaxlib 0.10's CPU client hangs for good
+        # when a process exits while a dispatched rollout is still running, which an unread result would
+        # allow. (Inside a search the evaluation is ``pure`` under the search's own jit, not this call.)
         return jax.block_until_ready(out)
 
 

@@ -6,6 +6,8 @@ import sys
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -35,6 +37,18 @@ def test_benchmark_runs_tiny(tmp_path):
         assert r["steps"] == 20 and r["steps_per_s"] > 0 and r["ratio_to_raw"] > 0
     assert rows[0]["sleep"] is True  # native: MuJoCo's sleeping, on for ours and raw alike
     assert rows[0]["ratio_to_raw_fresh"] > 0 and rows[0]["raw_fresh_steps_per_s"] > 0
+    assert rows[0]["ratio_to_raw_quartiles"] is None and rows[0]["ratio_to_raw_best"] > 0  # one round: no spread
+
+
+@settings(max_examples=50, deadline=None)
+@given(st.lists(st.tuples(st.floats(0.01, 100), st.floats(0.01, 100)), min_size=2, max_size=12))
+def test_pair_quartiles_are_numpys_percentiles_of_the_round_ratios(rounds):
+    from nsmbs_jax.bench import pair_quartiles, pair_ratio
+    a, b = map(list, zip(*rounds))
+    r = np.array(a) / np.array(b)
+    np.testing.assert_allclose(pair_quartiles(a, b), np.percentile(r, [25, 75]), rtol=1e-12)
+    lo, hi = pair_quartiles(a, b)
+    assert lo <= pair_ratio(a, b) <= hi
 
 
 def test_raw_fresh_keeps_episodes_apart():

@@ -31,7 +31,10 @@ def test_actuator_forces_are_mujocos_own_bits():
     assert sensors.forces_from_state(m)
     d = mujoco.MjData(m)
     rng = np.random.default_rng(0)
-    got, want, ctrls = [], [], []
+    spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
+    init = np.empty(mujoco.mj_stateSize(m, spec))
+    mujoco.mj_getState(m, d, init, spec)
+    got, want, ctrls, states = [], [], [], []
     for _ in range(300):
         d.ctrl[:] = rng.uniform(-3, 3, m.nu)
         q, v, u = d.qpos.copy(), d.qvel.copy(), d.ctrl.copy()
@@ -40,8 +43,15 @@ def test_actuator_forces_are_mujocos_own_bits():
         got.append([sensors.actuator_force(m, i, u[i], q[m.jnt_qposadr[j[i]]], v[m.jnt_dofadr[j[i]]]) for i in range(m.nu)])
         want.append(d.sensordata.copy())  # computed inside mj_step from q, v and u
         ctrls.append(u)
+        states.append(np.empty_like(init))
+        mujoco.mj_getState(m, d, states[-1], spec)
     got, want, ctrls = np.array(got), np.array(want), np.array(ctrls)
     np.testing.assert_array_equal(got, want)
+    # all three actuators at once from the recorded states, as the native backend computes them: three
+    # kinds of actuator (clamps, bias), so three row groups
+    cols = sensors.StateColumns(m)
+    assert len(cols.groups) == 3
+    np.testing.assert_array_equal(cols(ctrls[None], np.array(states)[None], init)[0], want)
     assert (np.abs(want[:, 0]) == 5).any() and (np.abs(want[:, 0]) < 5).any()  # force clamp, both ways
     assert (np.abs(ctrls[:, 1]) > 0.05).any() and (np.abs(want[:, 2]) < 0.4).any()
 
@@ -80,6 +90,7 @@ def test_a_blow_up_is_flagged_no_later_than_by_the_clock_sensor():
     ev = evaluator("kuka_iiwa14", "cube", "native")
     nat = NativeEvaluator(ev.scene, threads=2)
     nat.model, nat.sim_model = hot_model(nat.model), hot_model(nat.sim_model)
+    nat._columns = sensors.StateColumns(nat.model)  # built from the model's actuator parameters
     g = np.random.default_rng(1).uniform(-1, 1, (4, ev.genome_size))
     ctrl = np.asarray(ev.controls(g)[0], np.float64)[:, :400]
     ref = fresh_rollout(nat.model, nat.initial_state, ctrl)

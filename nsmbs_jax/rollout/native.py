@@ -2,7 +2,7 @@
 
 The record is read from MuJoCo sensors computed in C at every step (``rollout.sensors``), except the
 actuator forces and the clock, which come from the per-step state that the C rollout also records
-(``sensors.state_columns``, the same bits): with MuJoCo's sleeping on, each sensor costs a sleep
+(``sensors.StateColumns``, the same bits): with MuJoCo's sleeping on, each sensor costs a sleep
 check per stage and step, and these are most of the record's sensors. Where the robot asks for it
 (``RobotSpec.listed_contacts``), the C threads step the scene with every contact pair listed and
 MuJoCo's broadphase off (``scenes.compose.list_contact_pairs``): the same contacts, in the same order.
@@ -40,6 +40,7 @@ class NativeEvaluator:
         #: from the state (``sensors.forces_from_state``), with every contact pair listed where the
         #: robot asks for it (``RobotSpec.listed_contacts``); else the record's model itself
         self._lean = sensors.forces_from_state(self.model)
+        self._columns = sensors.StateColumns(self.model) if self._lean else None
         listed = scene.robot.listed_contacts
         self.sim_model = (sensors.sensor_model(scene, lean=self._lean, listed=listed) if self._lean or listed
                           else self.model)
@@ -76,7 +77,7 @@ class NativeEvaluator:
 
             def columns(j, c=c, done=done):  # in the worker thread, while the others simulate
                 done[j, :, :k] = part[j]
-                sensors.state_columns(self.model, c[j:j + 1], state[j:j + 1], self.initial_state, out=done[j:j + 1, :, k:])
+                self._columns(c[j:j + 1], state[j:j + 1], self.initial_state, out=done[j:j + 1, :, k:])
             self._episodes(c, dict(sensordata=part[:nb], state=state[:nb]), columns)
         return sens
 

@@ -4,7 +4,7 @@ The native backend (C rollouts) and the ``warp`` backend (MJX's MuJoCo Warp impl
 turn the ``sensordata [..., N, nsensordata]`` of :func:`sensor_model` into a
 :class:`~nsmbs_jax.rollout.record.Record` with :func:`parse`, in numpy or in jax.numpy. ``warp`` runs
 every sensor in its kernels; the native backend runs the contact and frame sensors in C and fills in
-the actuator forces and the clock from the recorded state (:func:`state_columns`, the same bits).
+the actuator forces and the clock from the recorded state (:class:`StateColumns`, the same bits).
 The sensors:
 
 * contact sensors on subtrees: hand-object touch and deepest penetration, object-table,
@@ -32,7 +32,7 @@ def sensor_model(scene, lean: bool = False, listed: bool = False) -> mujoco.MjMo
 
     ``lean``: only the contact and frame sensors, which come first in the full model's
     ``sensordata``. The actuator-force and clock sensors that follow them are left out: the native
-    backend computes them from the recorded state (:func:`state_columns`), since with MuJoCo's
+    backend computes them from the recorded state (:class:`StateColumns`), since with MuJoCo's
     sleeping on every sensor costs a sleep check per sensor stage and step (about 11 % of a step on
     Kuka + cube, benchmarks/RESULTS.md session 16).
 
@@ -75,6 +75,46 @@ def forces_from_state(model: mujoco.MjModel) -> bool:
                 and not model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_ACTUATION)
 
 
+class _Forces:
+    """MuJoCo's ``actuator_force`` of some actuators of one kind (the same clamps and bias type), rows
+    of ``[k, ...]`` arrays of ``ndim`` dimensions (``ndim`` 0: one actuator, scalars): the model's
+    parameters read once, shaped to broadcast against the rows (reading an ``MjModel`` field costs
+    microseconds, as much as the arithmetic on a whole episode)."""
+
+    def __init__(self, model: mujoco.MjModel, acts, ndim: int):
+        m, acts = model, np.asarray(acts)
+        a0 = int(acts[0])
+        col = lambda x: x[acts].reshape((-1,) + (1,) * (ndim - 1)) if ndim else x[acts][0]
+        clamp = m.actuator_ctrllimited[a0] and not m.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_CLAMPCTRL
+        self.ctrl_range = (col(m.actuator_ctrlrange[:, 0]), col(m.actuator_ctrlrange[:, 1])) if clamp else None
+        self.gain = col(m.actuator_gainprm[:, 0])
+        self.gear = col(m.actuator_gear[:, 0])
+        affine = m.actuator_biastype[a0] == mujoco.mjtBias.mjBIAS_AFFINE
+        self.bias = tuple(col(m.actuator_biasprm[:, k]) for k in range(3)) if affine else None
+        limited = m.actuator_forcelimited[a0]
+        self.force_range = (col(m.actuator_forcerange[:, 0]), col(m.actuator_forcerange[:, 1])) if limited else None
+
+    def __call__(self, ctrl, joint_qpos, joint_qvel):
+        if self.ctrl_range is not None:
+            ctrl = np.clip(ctrl, *self.ctrl_range)
+        force = self.gain * ctrl
+        if self.bias is not None:
+            b0, b1, b2 = self.bias
+            bias = b1 * (self.gear * joint_qpos)
+            bias += b0
+            bias += b2 * (self.gear * joint_qvel)
+            force += bias
+        if self.force_range is not None:
+            force = np.clip(force, *self.force_range)
+        return force
+
+
+def _kind(model: mujoco.MjModel, a: int) -> tuple:
+    """The branches of ``mj_fwdActuation`` that actuator ``a`` takes: control clamp, bias type, force clamp."""
+    m = model
+    return bool(m.actuator_ctrllimited[a]), int(m.actuator_biastype[a]), bool(m.actuator_forcelimited[a])
+
+
 def actuator_force(model: mujoco.MjModel, i: int, ctrl, joint_qpos, joint_qvel) -> np.ndarray:
     """MuJoCo's ``actuator_force[i]`` for an actuator that :func:`forces_from_state` accepts, as
     ``mj_fwdActuation`` computes it (the same operations in the same order, so the same bits): the
@@ -82,65 +122,78 @@ def actuator_force(model: mujoco.MjModel, i: int, ctrl, joint_qpos, joint_qvel) 
     ``length = gear * qpos`` and ``velocity = gear * qvel`` of the actuator's joint, then clamped to
     the force range. ``ctrl``, ``joint_qpos``, ``joint_qvel``: arrays of one shape, the control of
     actuator ``i`` and the position and velocity of its joint (``qpos[jnt_qposadr[trnid]]``,
-    ``qvel[jnt_dofadr[trnid]]``). One actuator at a time: numpy is several times slower on a
-    ``[..., nu]`` array, whose innermost loop is only ``nu`` long."""
-    m = model
-    gear = m.actuator_gear[i, 0]
-    if m.actuator_ctrllimited[i] and not m.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_CLAMPCTRL:
-        ctrl = np.clip(ctrl, *m.actuator_ctrlrange[i])
-    force = m.actuator_gainprm[i, 0] * ctrl
-    if m.actuator_biastype[i] == mujoco.mjtBias.mjBIAS_AFFINE:
-        b0, b1, b2 = m.actuator_biasprm[i, :3]
-        bias = b1 * (gear * joint_qpos)
-        bias += b0
-        bias += b2 * (gear * joint_qvel)
-        force += bias
-    if m.actuator_forcelimited[i]:
-        force = np.clip(force, *m.actuator_forcerange[i])
-    return force
+    ``qvel[jnt_dofadr[trnid]]``). (:class:`StateColumns` runs the same code on all actuators at once.)"""
+    return _Forces(model, [i], np.ndim(ctrl))(ctrl, joint_qpos, joint_qvel)
 
 
-def state_columns(model: mujoco.MjModel, ctrl, state, initial_state, out=None) -> np.ndarray:
+class StateColumns:
     """The sensor columns :func:`sensor_model` leaves out when ``lean`` (the full model's sensors from
     the first actuator-force sensor on), from ``mujoco.rollout``'s per-step ``state [B, N, nstate]``
     (``mjSTATE_FULLPHYSICS`` after step k) and the controls ``ctrl [B, N, nu]``. Sensors of step k
     see the state before it (after step k - 1, or ``initial_state`` for k = 0), as in ``mj_step``.
 
-    The clock column is that state's time, or NaN where step k did not end in a finite state one
-    timestep later: MuJoCo's instability guard reset the state during the step (a reset shows in the
-    clock sensor only from the step after it, if it came after the sensors), so :func:`parse` marks
-    such an episode not ``finite`` from step k on, never later than the clock sensor would.
-    ``out``: an array ``[B, N, columns]`` to write them into (returned)."""
-    m = model
-    size = lambda bits: mujoco.mj_stateSize(m, bits)
-    S = mujoco.mjtState
-    t0 = size(S.mjSTATE_TIME)
-    q0 = size(S.mjSTATE_TIME | S.mjSTATE_QPOS)
-    if t0 != 1 or q0 - t0 != m.nq or size(S.mjSTATE_TIME | S.mjSTATE_QPOS | S.mjSTATE_QVEL) - q0 != m.nv:
-        raise ValueError("unexpected mjSTATE_FULLPHYSICS layout")
-    B, N = state.shape[:2]
+    The actuator forces are MuJoCo's (:func:`actuator_force`), computed one actuator a row over
+    ``[actuators, B, N]`` arrays, one call per kind of actuator: numpy is several times slower when its
+    innermost loop is only ``nu`` long. The clock column is that state's time, or NaN where step k did
+    not end in a finite state one timestep later: MuJoCo's instability guard reset the state during
+    the step (a reset shows in the clock sensor only from the step after it, if it came after the
+    sensors), so :func:`parse` marks such an episode not ``finite`` from step k on, never later than
+    the clock sensor would.
 
-    def before(i):  # state column i before each step: [B, N]
-        x = np.empty((B, N))
-        x[:, 0] = initial_state[i]
-        x[:, 1:] = state[:, :-1, i]
-        return x
-    first = int(np.flatnonzero(m.sensor_type == mujoco.mjtSensor.mjSENS_ACTUATORFRC)[0])
-    if out is None:
-        out = np.empty((B, N, m.nsensordata - m.sensor_adr[first]))
-    for k in range(first, m.nsensor):
-        col = m.sensor_adr[k] - m.sensor_adr[first]
-        if m.sensor_type[k] == mujoco.mjtSensor.mjSENS_ACTUATORFRC:
-            a = m.sensor_objid[k]
-            jnt = m.actuator_trnid[a, 0]
-            out[..., col] = actuator_force(m, a, ctrl[..., a], before(t0 + m.jnt_qposadr[jnt]), before(q0 + m.jnt_dofadr[jnt]))
-        elif m.sensor_type[k] == mujoco.mjtSensor.mjSENS_CLOCK:
-            time = before(0)
-            stepped = np.abs(state[..., 0] - time - m.opt.timestep) < 0.5 * m.opt.timestep
-            out[..., col] = np.where(stepped & np.isfinite(state.sum(-1)), time, np.nan)  # a sum: NaN if any is
-        else:
-            raise ValueError(f"sensor {k} ({mujoco.mjtSensor(m.sensor_type[k]).name}) is not derived from the state")
-    return out
+    Built once per model (everything read from the ``MjModel`` is read here); each call is a few numpy
+    operations on the episode's arrays, cheap enough to run in the native backend's worker threads
+    right after each episode."""
+
+    def __init__(self, model: mujoco.MjModel):
+        m = model
+        size = lambda bits: mujoco.mj_stateSize(m, bits)
+        S = mujoco.mjtState
+        t0 = size(S.mjSTATE_TIME)
+        q0 = size(S.mjSTATE_TIME | S.mjSTATE_QPOS)
+        if t0 != 1 or q0 - t0 != m.nq or size(S.mjSTATE_TIME | S.mjSTATE_QPOS | S.mjSTATE_QVEL) - q0 != m.nv:
+            raise ValueError("unexpected mjSTATE_FULLPHYSICS layout")
+        types = m.sensor_type.tolist()
+        FRC, CLOCK = int(mujoco.mjtSensor.mjSENS_ACTUATORFRC), int(mujoco.mjtSensor.mjSENS_CLOCK)
+        first = types.index(FRC)
+        self.ncols = int(m.nsensordata - m.sensor_adr[first])
+        col = lambda k: int(m.sensor_adr[k] - m.sensor_adr[first])
+        ks = [k for k in range(first, m.nsensor) if types[k] == FRC]
+        self.clock = [col(k) for k in range(first, m.nsensor) if types[k] == CLOCK]
+        for k in range(first, m.nsensor):
+            if types[k] not in (FRC, CLOCK):
+                raise ValueError(f"sensor {k} ({mujoco.mjtSensor(types[k]).name}) is not derived from the state")
+        self.acts = m.sensor_objid[ks].copy()
+        jnt = m.actuator_trnid[self.acts, 0]
+        # the state columns read: each actuator's joint position, then each one's velocity, then the time
+        self.index = np.concatenate([t0 + m.jnt_qposadr[jnt], q0 + m.jnt_dofadr[jnt], [0]])
+        self.cols = np.array([col(k) for k in ks])
+        kinds = [_kind(m, a) for a in self.acts]
+        groups = [np.flatnonzero([k == u for k in kinds]) for u in dict.fromkeys(kinds)]
+        # one kind (the robots of models/): whole arrays, no row selection
+        self.groups = [(slice(None) if len(groups) == 1 else g, _Forces(m, self.acts[g], 3)) for g in groups]
+        self.dt = m.opt.timestep
+
+    def __call__(self, ctrl, state, initial_state, out=None) -> np.ndarray:
+        """``out``: an array ``[B, N, columns]`` to write them into (returned)."""
+        B, N = state.shape[:2]
+        na = len(self.acts)
+        x = np.empty((len(self.index), B, N))  # those columns of the state before each step, one a row
+        x[:, :, 0] = initial_state[self.index][:, None]
+        x[:, :, 1:] = np.moveaxis(state[:, :-1, self.index], -1, 0)
+        q, v, time = x[:na], x[na:2 * na], x[-1]
+        u = np.moveaxis(ctrl[..., self.acts], -1, 0)
+        force = np.empty((na, B, N))
+        for rows, f in self.groups:
+            force[rows] = f(u[rows], q[rows], v[rows])
+        if out is None:
+            out = np.empty((B, N, self.ncols))
+        out[..., self.cols] = np.moveaxis(force, 0, -1)
+        if self.clock:
+            stepped = np.abs(state[..., 0] - time - self.dt) < 0.5 * self.dt
+            c = np.where(stepped & np.isfinite(state.sum(-1)), time, np.nan)  # a sum: NaN if any is
+            for k in self.clock:
+                out[..., k] = c
+        return out
 
 
 def parse(scene, model: mujoco.MjModel, sd, xp=np) -> Record:
@@ -162,7 +215,12 @@ def parse(scene, model: mujoco.MjModel, sd, xp=np) -> Record:
         for k in range(4):
             parts = parts | xp.where(cols[i + k][..., 0] > 0, 1 << k, 0).astype(np.int32)
         i += 4
-    effort = xp.cumsum(xp.abs(xp.concatenate(cols[i:i + m.nu], axis=-1)).sum(-1), axis=1)
+    a = m.sensor_adr[i]
+    if (m.sensor_adr[i:i + m.nu] == a + np.arange(m.nu)).all():
+        forces = sd[..., a:a + m.nu]  # side by side, as sensor_model puts them: a slice (concatenating costs 2x more)
+    else:
+        forces = xp.concatenate(cols[i:i + m.nu], axis=-1)
+    effort = xp.cumsum(xp.abs(forces).sum(-1), axis=1)
     clock = cols[i + m.nu][..., 0]
     N = sd.shape[1]
     expect = xp.arange(N) * m.opt.timestep
