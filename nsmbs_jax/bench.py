@@ -13,8 +13,8 @@ overhead of one paper-size generation (mu 100, lambda 50) and an end-to-end NSMB
 Medians of ``--repeats`` timings; ours and raw are interleaved in rounds of alternating order, and the
 ratio is the median of the per-round ratios, so it survives a noisy machine; ``ratio_to_raw_quartiles``
 gives their first and third quartiles, the host's noise in that row, and ``ratio_to_raw_best`` the ratio
-of the fastest rounds (a busy neighbour only ever adds time, so the fastest round of each is the
-nearest to its unloaded cost).
+of the fastest rounds (a busy neighbour only adds time, but one lucky round of either side moves this
+figure, so read it with the quartiles).
 """
 from __future__ import annotations
 
