@@ -83,16 +83,15 @@ class _Forces:
 
     def __init__(self, model: mujoco.MjModel, acts, ndim: int):
         m, acts = model, np.asarray(acts)
-        a0 = int(acts[0])
+        ctrl_limited, biastype, force_limited = _kind(m, int(acts[0]))
         col = lambda x: x[acts].reshape((-1,) + (1,) * (ndim - 1)) if ndim else x[acts][0]
-        clamp = m.actuator_ctrllimited[a0] and not m.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_CLAMPCTRL
+        clamp = ctrl_limited and not m.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_CLAMPCTRL
         self.ctrl_range = (col(m.actuator_ctrlrange[:, 0]), col(m.actuator_ctrlrange[:, 1])) if clamp else None
         self.gain = col(m.actuator_gainprm[:, 0])
         self.gear = col(m.actuator_gear[:, 0])
-        affine = m.actuator_biastype[a0] == mujoco.mjtBias.mjBIAS_AFFINE
+        affine = biastype == mujoco.mjtBias.mjBIAS_AFFINE
         self.bias = tuple(col(m.actuator_biasprm[:, k]) for k in range(3)) if affine else None
-        limited = m.actuator_forcelimited[a0]
-        self.force_range = (col(m.actuator_forcerange[:, 0]), col(m.actuator_forcerange[:, 1])) if limited else None
+        self.force_range = (col(m.actuator_forcerange[:, 0]), col(m.actuator_forcerange[:, 1])) if force_limited else None
 
     def __call__(self, ctrl, joint_qpos, joint_qvel):
         if self.ctrl_range is not None:
@@ -216,10 +215,7 @@ def parse(scene, model: mujoco.MjModel, sd, xp=np) -> Record:
             parts = parts | xp.where(cols[i + k][..., 0] > 0, 1 << k, 0).astype(np.int32)
         i += 4
     a = m.sensor_adr[i]
-    if (m.sensor_adr[i:i + m.nu] == a + np.arange(m.nu)).all():
-        forces = sd[..., a:a + m.nu]  # side by side, as sensor_model puts them: a slice (concatenating costs 2x more)
-    else:
-        forces = xp.concatenate(cols[i:i + m.nu], axis=-1)
+    forces = sd[..., a:a + m.nu]  # sensor_model puts them side by side, one column each: a slice, not a copy
     effort = xp.cumsum(xp.abs(forces).sum(-1), axis=1)
     clock = cols[i + m.nu][..., 0]
     N = sd.shape[1]
