@@ -1,9 +1,10 @@
 """Native backend: MuJoCo's multithreaded C rollouts (``mujoco.rollout``), the fast CPU path.
 
 The record is read from MuJoCo sensors computed in C at every step (``rollout.sensors``), except the
-actuator forces and the clock, which come from the per-step state that the C rollout also records
-(``sensors.StateColumns``, the same bits): with MuJoCo's sleeping on, each sensor costs a sleep
-check per stage and step, and these are most of the record's sensors. Where the robot asks for it
+object's origin, the actuator forces and the clock, which come from the per-step state that the C
+rollout also records (``sensors.StateColumns``, the same bits): with MuJoCo's sleeping on, each
+sensor costs a sleep check in each of the three sensor stages of every step, and these are most of
+the record's sensors. Where the robot asks for it
 (``RobotSpec.listed_contacts``), the C threads step the scene with every contact pair listed and
 MuJoCo's broadphase off (``scenes.compose.list_contact_pairs``): the same contacts, in the same order.
 """
@@ -44,6 +45,8 @@ class NativeEvaluator:
         listed = scene.robot.listed_contacts
         self.sim_model = (sensors.sensor_model(scene, lean=self._lean, listed=listed) if self._lean or listed
                           else self.model)
+        if self._lean and self.sim_model.nsensordata + self._columns.ncols != self.model.nsensordata:
+            raise ValueError("the lean sensor model and the state's columns do not add up to the record's sensors")
         self.threads = max(1, threads or (os.cpu_count() or 1))
         self.chunk = chunk
         self._datas = [mujoco.MjData(self.sim_model) for _ in range(self.threads)]
@@ -54,10 +57,11 @@ class NativeEvaluator:
         self.initial_state = np.zeros(mujoco.mj_stateSize(self.model, self._spec))
         mujoco.mj_getState(self.model, d, self.initial_state, self._spec)
 
-    def rollout(self, ctrl: np.ndarray) -> np.ndarray:
+    def rollout(self, ctrl: np.ndarray, each=None) -> np.ndarray:
         """ctrl [B, N, nu] -> sensordata [B, N, nsensordata] of the record's model (:attr:`model`), as if
         its sensors had all run in C (the C threads write the sensors they run straight into the array
-        when :attr:`sim_model` has all the record's sensors)."""
+        when :attr:`sim_model` has all the record's sensors). ``each(j, sd)``: called with episode j's
+        finished ``sensordata [1, N, nsensordata]`` in the worker thread that ran it."""
         ctrl = np.ascontiguousarray(ctrl, dtype=np.float64)
         B, N, _ = ctrl.shape
         sens = np.empty((B, N, self.model.nsensordata))
@@ -70,15 +74,16 @@ class NativeEvaluator:
         for i in range(0, B, self.chunk):
             c = ctrl[i:i + self.chunk]
             nb = c.shape[0]
-            if not lean:
-                self._episodes(c, dict(sensordata=sens[i:i + nb]))
-                continue
             done = sens[i:i + nb]
 
-            def columns(j, c=c, done=done):  # in the worker thread, while the others simulate
-                done[j, :, :k] = part[j]
-                self._columns(c[j:j + 1], state[j:j + 1], self.initial_state, out=done[j:j + 1, :, k:])
-            self._episodes(c, dict(sensordata=part[:nb], state=state[:nb]), columns)
+            def finish(j, c=c, done=done, i=i):  # in the worker thread, while the others simulate
+                if lean:
+                    done[j, :, :k] = part[j]
+                    self._columns(c[j:j + 1], state[j:j + 1], self.initial_state, out=done[j:j + 1, :, k:])
+                if each is not None:
+                    each(i + j, done[j:j + 1])
+            out = dict(sensordata=part[:nb], state=state[:nb]) if lean else dict(sensordata=done)
+            self._episodes(c, out, finish if lean or each is not None else None)
         return sens
 
     def _episodes(self, ctrl, out, then=None):
@@ -89,8 +94,19 @@ class NativeEvaluator:
         run_episodes(self.sim_model, self._datas, self.initial_state[None], ctrl, out, self._pool, then)
 
     def run(self, ctrl: np.ndarray) -> Record:
-        """ctrl [B, N, nu] -> :class:`Record` of numpy arrays [B, N, ...]."""
-        return self.parse(self.rollout(ctrl))
+        """ctrl [B, N, nu] -> :class:`Record` of numpy arrays [B, N, ...]: each episode parsed in its worker
+        thread right after it ran, while its sensor data is still in the core's cache (and, on several
+        threads, while the others simulate); the same bits as :meth:`parse` of the whole batch, since
+        every field is computed per episode."""
+        B, N, _ = np.shape(ctrl)
+        like = self.parse(np.zeros((1, N, self.model.nsensordata)))
+        rec = Record(*(np.empty((B,) + x.shape[1:], x.dtype) for x in like))
+
+        def each(j, sd):
+            for out, x in zip(rec, self.parse(sd)):
+                out[j] = x[0]
+        self.rollout(ctrl, each)
+        return rec
 
     def parse(self, sd: np.ndarray) -> Record:
         return sensors.parse(self.scene, self.model, sd)

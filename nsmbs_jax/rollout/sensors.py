@@ -3,13 +3,15 @@
 The native backend (C rollouts) and the ``warp`` backend (MJX's MuJoCo Warp implementation) both
 turn the ``sensordata [..., N, nsensordata]`` of :func:`sensor_model` into a
 :class:`~nsmbs_jax.rollout.record.Record` with :func:`parse`, in numpy or in jax.numpy. ``warp`` runs
-every sensor in its kernels; the native backend runs the contact and frame sensors in C and fills in
-the actuator forces and the clock from the recorded state (:class:`StateColumns`, the same bits).
-The sensors:
+every sensor in its kernels; the native backend runs the tool point's frame sensors and the contact
+sensors in C and fills in the rest from the recorded state (:class:`StateColumns`, the same bits).
+The sensors, in this order:
 
-* contact sensors on subtrees: hand-object touch and deepest penetration, object-table,
-  object-floor, robot-table, robot self-contact, and (mug) the hand on each mug part;
-* frame sensors: object origin, tool point position and orientation;
+* frame sensors: tool point position and orientation;
+* contact sensors on subtrees: hand-object touch and deepest penetration (on the mug: the hand on
+  each mug part, with each part's deepest penetration, whose union is the whole mug), object-table,
+  object-floor, robot-table, robot self-contact;
+* the object's origin (a frame sensor; the state's free-joint position on the native backend);
 * actuator forces (the effort/energy term) and the clock (a reset by MuJoCo's instability
   guard shows as a clock jump).
 """
@@ -30,27 +32,30 @@ from .record import Record
 def sensor_model(scene, lean: bool = False, listed: bool = False) -> mujoco.MjModel:
     """The scene's model with the record's sensors appended (same bodies, geoms and state size).
 
-    ``lean``: only the contact and frame sensors, which come first in the full model's
-    ``sensordata``. The actuator-force and clock sensors that follow them are left out: the native
-    backend computes them from the recorded state (:class:`StateColumns`), since with MuJoCo's
-    sleeping on every sensor costs a sleep check per sensor stage and step (about 11 % of a step on
-    Kuka + cube, benchmarks/RESULTS.md session 16).
+    ``lean``: only the tool point's frame sensors and the contact sensors, which come first in the
+    full model's ``sensordata``. The object-origin, actuator-force and clock sensors that follow them
+    are left out: the native backend computes them from the recorded state (:class:`StateColumns`),
+    since with MuJoCo's sleeping on every sensor costs a sleep check in each of the three sensor
+    stages of every step (about 11 % of a step on Kuka + cube, benchmarks/RESULTS.md session 16;
+    about 150 instructions a check on Kuka + mug, session 20).
 
     ``listed``: every contact pair listed and MuJoCo's broadphase off
     (:func:`~nsmbs_jax.scenes.compose.list_contact_pairs`; the same contacts in the same order)."""
     m = scene.model
     body = lambda i: m.body(i).name
     hand, obj, robot, ee = body(scene.hand_root_body), body(scene.object_body), body(scene.robot_root_body), body(scene.ee_body)
-    s = [f'<framepos objtype="xbody" objname="{obj}"/>', f'<framepos objtype="xbody" objname="{ee}"/>',
-         f'<framequat objtype="xbody" objname="{ee}"/>',
-         f'<contact subtree1="{hand}" subtree2="{obj}" data="found dist" reduce="mindist" num="1"/>',
-         f'<contact subtree1="{obj}" geom2="table" data="found" num="1"/>',
-         f'<contact subtree1="{obj}" geom2="floor" data="found" num="1"/>',
-         f'<contact subtree1="{robot}" geom2="table" data="found" num="1"/>',
-         f'<contact subtree1="{robot}" subtree2="{robot}" data="found" num="1"/>']
-    if scene.obj.has_parts:
-        s += [f'<contact subtree1="{hand}" body2="mug_{p}" data="found" num="1"/>' for p in MUG_PARTS]
+    nearest = 'data="found dist" reduce="mindist" num="1"'
+    s = [f'<framepos objtype="xbody" objname="{ee}"/>', f'<framequat objtype="xbody" objname="{ee}"/>']
+    if scene.obj.has_parts:  # the parts hold all the mug's geoms: no sensor on the whole mug is needed
+        s += [f'<contact subtree1="{hand}" body2="mug_{p}" {nearest}/>' for p in MUG_PARTS]
+    else:
+        s += [f'<contact subtree1="{hand}" subtree2="{obj}" {nearest}/>']
+    s += [f'<contact subtree1="{obj}" geom2="table" data="found" num="1"/>',
+          f'<contact subtree1="{obj}" geom2="floor" data="found" num="1"/>',
+          f'<contact subtree1="{robot}" geom2="table" data="found" num="1"/>',
+          f'<contact subtree1="{robot}" subtree2="{robot}" data="found" num="1"/>']
     if not lean:
+        s += [f'<framepos objtype="xbody" objname="{obj}"/>']
         s += [f'<actuatorfrc actuator="{m.actuator(i).name}"/>' for i in range(m.nu)]
         s += ['<clock/>']
     xml = scene.spec.to_xml()
@@ -127,21 +132,24 @@ def actuator_force(model: mujoco.MjModel, i: int, ctrl, joint_qpos, joint_qvel) 
 
 class StateColumns:
     """The sensor columns :func:`sensor_model` leaves out when ``lean`` (the full model's sensors from
-    the first actuator-force sensor on), from ``mujoco.rollout``'s per-step ``state [B, N, nstate]``
+    the object's origin on), from ``mujoco.rollout``'s per-step ``state [B, N, nstate]``
     (``mjSTATE_FULLPHYSICS`` after step k) and the controls ``ctrl [B, N, nu]``. Sensors of step k
     see the state before it (after step k - 1, or ``initial_state`` for k = 0), as in ``mj_step``.
 
-    The actuator forces are MuJoCo's (:func:`actuator_force`), computed one actuator a row over
-    ``[actuators, B, N]`` arrays, one call per kind of actuator: numpy is several times slower when its
-    innermost loop is only ``nu`` long. The clock column is that state's time, or NaN where step k did
-    not end in a finite state one timestep later: MuJoCo's instability guard reset the state during
-    the step (a reset shows in the clock sensor only from the step after it, if it came after the
-    sensors), so :func:`parse` marks such an episode not ``finite`` from step k on, never later than
-    the clock sensor would.
+    * The object's origin: the position of its free joint, which ``mj_kinematics`` copies into
+      ``xpos`` unchanged for a free body under the world (and which stays put while it sleeps).
+    * The actuator forces: MuJoCo's (:func:`actuator_force`), computed one actuator a row over
+      ``[actuators, B, N]`` arrays, one call per kind of actuator: numpy is several times slower when
+      its innermost loop is only ``nu`` long.
+    * The clock: that state's time, or NaN where step k did not end in a finite state one timestep
+      later: MuJoCo's instability guard reset the state during the step (a reset shows in the clock
+      sensor only from the step after it, if it came after the sensors), so :func:`parse` marks such
+      an episode not ``finite`` from step k on, never later than the clock sensor would.
 
     Built once per model (everything read from the ``MjModel`` is read here); each call is a few numpy
     operations on the episode's arrays, cheap enough to run in the native backend's worker threads
-    right after each episode."""
+    right after each episode. Raises ``ValueError`` where the model's sensors do not end with actuator forces
+and such others."""
 
     def __init__(self, model: mujoco.MjModel):
         m = model
@@ -153,19 +161,25 @@ class StateColumns:
             raise ValueError("unexpected mjSTATE_FULLPHYSICS layout")
         types = m.sensor_type.tolist()
         FRC, CLOCK = int(mujoco.mjtSensor.mjSENS_ACTUATORFRC), int(mujoco.mjtSensor.mjSENS_CLOCK)
-        first = types.index(FRC)
+        derived = lambda k: types[k] in (FRC, CLOCK) or _free_origin(m, k) is not None
+        first = m.nsensor  # the trailing sensors that are all derived from the state
+        while first and derived(first - 1):
+            first -= 1
+        if first == m.nsensor or FRC not in types[first:]:
+            raise ValueError("the model's last sensors are not actuator forces derived from the state")
         self.ncols = int(m.nsensordata - m.sensor_adr[first])
         col = lambda k: int(m.sensor_adr[k] - m.sensor_adr[first])
         ks = [k for k in range(first, m.nsensor) if types[k] == FRC]
+        origins = [k for k in range(first, m.nsensor) if _free_origin(m, k) is not None]
         self.clock = [col(k) for k in range(first, m.nsensor) if types[k] == CLOCK]
-        for k in range(first, m.nsensor):
-            if types[k] not in (FRC, CLOCK):
-                raise ValueError(f"sensor {k} ({mujoco.mjtSensor(types[k]).name}) is not derived from the state")
         self.acts = m.sensor_objid[ks].copy()
         jnt = m.actuator_trnid[self.acts, 0]
-        # the state columns read: each actuator's joint position, then each one's velocity, then the time
-        self.index = np.concatenate([t0 + m.jnt_qposadr[jnt], q0 + m.jnt_dofadr[jnt], [0]])
+        # the state's columns read, one a row: each actuator's joint position, then each one's velocity,
+        # the time, then the three coordinates of each free-joint origin
+        self.index = np.concatenate([t0 + m.jnt_qposadr[jnt], q0 + m.jnt_dofadr[jnt], [0]]
+                                    + [t0 + _free_origin(m, k) + np.arange(3) for k in origins]).astype(np.intp)
         self.cols = np.array([col(k) for k in ks])
+        self.origin_cols = np.array([col(k) + i for k in origins for i in range(3)], np.intp)
         kinds = [_kind(m, a) for a in self.acts]
         groups = [np.flatnonzero([k == u for k in kinds]) for u in dict.fromkeys(kinds)]
         # one kind (the robots of models/): whole arrays, no row selection
@@ -179,7 +193,7 @@ class StateColumns:
         x = np.empty((len(self.index), B, N))  # those columns of the state before each step, one a row
         x[:, :, 0] = initial_state[self.index][:, None]
         x[:, :, 1:] = np.moveaxis(state[:, :-1, self.index], -1, 0)
-        q, v, time = x[:na], x[na:2 * na], x[-1]
+        q, v, time = x[:na], x[na:2 * na], x[2 * na]
         u = np.moveaxis(ctrl[..., self.acts], -1, 0)
         force = np.empty((na, B, N))
         for rows, f in self.groups:
@@ -187,12 +201,27 @@ class StateColumns:
         if out is None:
             out = np.empty((B, N, self.ncols))
         out[..., self.cols] = np.moveaxis(force, 0, -1)
+        out[..., self.origin_cols] = np.moveaxis(x[2 * na + 1:], 0, -1)
         if self.clock:
             stepped = np.abs(state[..., 0] - time - self.dt) < 0.5 * self.dt
             c = np.where(stepped & np.isfinite(state.sum(-1)), time, np.nan)  # a sum: NaN if any is
             for k in self.clock:
                 out[..., k] = c
         return out
+
+
+def _free_origin(model: mujoco.MjModel, k: int) -> int | None:
+    """The ``qpos`` address of the free joint whose position sensor ``k`` reads unchanged, or None:
+    a ``framepos`` of an ``xbody`` (no reference frame, no cutoff) that is a child of the world with
+    one joint, a free one (``mj_kinematics`` copies that joint's position into ``xpos``)."""
+    m = model
+    if (m.sensor_type[k] != mujoco.mjtSensor.mjSENS_FRAMEPOS or m.sensor_objtype[k] != mujoco.mjtObj.mjOBJ_XBODY
+            or m.sensor_refid[k] != -1 or m.sensor_cutoff[k] != 0):
+        return None
+    b = m.sensor_objid[k]
+    if m.body_parentid[b] != 0 or m.body_jntnum[b] != 1 or m.jnt_type[m.body_jntadr[b]] != mujoco.mjtJoint.mjJNT_FREE:
+        return None
+    return int(m.jnt_qposadr[m.body_jntadr[b]])
 
 
 def parse(scene, model: mujoco.MjModel, sd, xp=np) -> Record:
@@ -203,24 +232,29 @@ def parse(scene, model: mujoco.MjModel, sd, xp=np) -> Record:
     """
     m = model
     cols = [sd[..., m.sensor_adr[k]: m.sensor_adr[k] + m.sensor_dim[k]] for k in range(m.nsensor)]
-    obj_pos, ee_pos, ee_quat = cols[0], cols[1], cols[2]
-    hand = cols[3]
-    touch = hand[..., 0] > 0
-    pen = xp.where(touch, xp.maximum(-hand[..., 1], 0.0), 0.0)
-    obj_table, obj_floor, robot_table, self_c = (cols[k][..., 0] > 0 for k in (4, 5, 6, 7))
-    i = 8
-    parts = xp.zeros(sd.shape[:2], np.int32)
-    if scene.obj.has_parts:
+    ee_pos, ee_quat = cols[0], cols[1]
+    found = lambda c: c[..., 0] > 0
+    nearest = lambda c: xp.where(found(c), xp.maximum(-c[..., 1], 0.0), 0.0)  # penetration, >= 0
+    if scene.obj.has_parts:  # the hand on each part, one sensor each, and no sensor on the whole mug
+        on = cols[2:6]
+        touch = found(on[0]) | found(on[1]) | found(on[2]) | found(on[3])
+        pen = xp.maximum(xp.maximum(nearest(on[0]), nearest(on[1])), xp.maximum(nearest(on[2]), nearest(on[3])))
+        parts = xp.zeros(sd.shape[:2], np.int32)
         for k in range(4):
-            parts = parts | xp.where(cols[i + k][..., 0] > 0, 1 << k, 0).astype(np.int32)
-        i += 4
-    a = m.sensor_adr[i]
+            parts = parts | xp.where(found(on[k]), 1 << k, 0).astype(np.int32)
+        i = 6
+    else:
+        touch, pen, parts, i = found(cols[2]), nearest(cols[2]), xp.zeros(sd.shape[:2], np.int32), 3
+    obj_table, obj_floor, robot_table, self_c = (found(cols[k]) for k in range(i, i + 4))
+    obj_pos = cols[i + 4]
+    a = m.sensor_adr[i + 5]
     forces = sd[..., a:a + m.nu]  # sensor_model puts them side by side, one column each: a slice, not a copy
     effort = xp.cumsum(xp.abs(forces).sum(-1), axis=1)
-    clock = cols[i + m.nu][..., 0]
+    clock = cols[i + 5 + m.nu][..., 0]
     N = sd.shape[1]
     expect = xp.arange(N) * m.opt.timestep
-    finite = xp.isfinite(sd).all(-1) & (xp.abs(clock - expect) < 0.5 * m.opt.timestep)
+    # a sum is not finite where a value is not (sensor values are far too small to overflow one)
+    finite = xp.isfinite(sd.sum(-1)) & (xp.abs(clock - expect) < 0.5 * m.opt.timestep)
     finite = xp.cumprod(finite.astype(np.int32), axis=1).astype(bool)
     return Record(obj_pos=obj_pos, ee_pos=ee_pos, ee_quat=ee_quat, touch=touch, pen=pen, obj_table=obj_table,
                   obj_floor=obj_floor, robot_table=robot_table, self_contact=self_c, parts=parts,
