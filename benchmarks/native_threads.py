@@ -14,7 +14,8 @@ Variants:
   sensor-pool   the sensor scene, output arrays reused and a thread pool kept across calls;
   evaluator     what the native backend runs (``NativeEvaluator.rollout``: that model, one episode per
                 ``mujoco.rollout`` call on a freshly reset ``MjData`` from a pool of Python threads, each
-                thread computing its episode's actuator-force and clock columns from the recorded state);
+                thread computing its episode's object-origin, actuator-force and clock columns from the
+                recorded state);
   evaluation    a whole native evaluation of the genomes (``Evaluator.__call__``: controls, that rollout,
                 the record's parse and the outcome), what ``nsmbs bench`` times as ours.
 

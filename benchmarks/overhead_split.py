@@ -1,7 +1,7 @@
 """Where ours loses to raw ``mujoco.rollout`` on the native backend: the C rollout of the model our
 evaluator steps (the lean sensor model, with the contact pairs listed on Kuka and Baxter:
 ``NativeEvaluator.sim_model``; raw runs the scene as built, so this ratio can pass 1) and everything else of ours
-(controls, the actuator-force and clock columns from the state, parsing, outcome). Rounds in
+(controls, the object-origin, actuator-force and clock columns from the state, parsing, outcome). Rounds in
 alternating order, medians of the per-round ratios (``nsmbs_jax.bench.alternating`` / ``pair_ratio``),
 and the medians in seconds of the parts that run once per batch on one Python thread (the state
 columns, the sensor parse and the outcome), which weigh more the more threads the rollouts get.

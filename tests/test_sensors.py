@@ -56,6 +56,35 @@ def test_actuator_forces_are_mujocos_own_bits():
     assert (np.abs(ctrls[:, 1]) > 0.05).any() and (np.abs(want[:, 2]) < 0.4).any()
 
 
+def test_free_body_origin_is_taken_from_the_state():
+    """A free body's ``framepos`` (the object's origin in the record) is its free joint's position in
+    the state before the step, bit for bit, while the body falls, lands and comes to rest (asleep);
+    a frame sensor of a body on a hinge is not taken from the state."""
+    xml = ARM.replace('<option timestep="0.005"/>', '<option timestep="0.005"><flag sleep="enable"/></option>').replace(
+        '<worldbody>', '<worldbody><geom type="plane" size="5 5 .1"/>').replace(
+        '<actuatorfrc actuator="a0"/>', '<actuatorfrc actuator="a0"/><framepos objtype="xbody" objname="free"/>')
+    m = mujoco.MjModel.from_xml_string(xml)
+    d = mujoco.MjData(m)
+    spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
+    init = np.empty(mujoco.mj_stateSize(m, spec))
+    mujoco.mj_getState(m, d, init, spec)
+    want, ctrls, states, slept = [], [], [], False
+    for _ in range(600):
+        mujoco.mj_step(m, d)
+        want.append(d.sensordata.copy())
+        ctrls.append(d.ctrl.copy())
+        states.append(np.empty_like(init))
+        mujoco.mj_getState(m, d, states[-1], spec)
+        slept |= d.body_awake[m.body("free").id] == mujoco.mjtSleepState.mjS_ASLEEP
+    cols = sensors.StateColumns(m)
+    assert len(cols.origin_cols) == 3 and slept  # the body fell asleep on the plane: the test covers it
+    np.testing.assert_array_equal(cols(np.array(ctrls)[None], np.array(states)[None], init)[0], np.array(want))
+    with pytest.raises(ValueError, match="not actuator forces"):
+        sensors.StateColumns(mujoco.MjModel.from_xml_string(ARM.replace(
+            '<actuatorfrc actuator="a2"/>', '<actuatorfrc actuator="a2"/><framepos objtype="xbody" objname="s1b"/>').replace(
+            '<body pos=".3 0 0"><joint name="s1"', '<body name="s1b" pos=".3 0 0"><joint name="s1"')))
+
+
 @pytest.mark.parametrize("actuator", ['<motor site="s" gear="1 0 0 0 0 0"/>',
                                       '<general joint="h1" dyntype="filter" dynprm="0.1"/>',
                                       '<general joint="h1" gaintype="affine" gainprm="1 1"/>'])

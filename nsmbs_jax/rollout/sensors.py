@@ -99,8 +99,10 @@ class _Forces:
         self.force_range = (col(m.actuator_forcerange[:, 0]), col(m.actuator_forcerange[:, 1])) if force_limited else None
 
     def __call__(self, ctrl, joint_qpos, joint_qvel):
+        # a clamp as maximum then minimum, MuJoCo's mju_clip bit for bit (NaN passes through both), and
+        # several times cheaper than np.clip on these small arrays
         if self.ctrl_range is not None:
-            ctrl = np.clip(ctrl, *self.ctrl_range)
+            ctrl = np.minimum(np.maximum(ctrl, self.ctrl_range[0]), self.ctrl_range[1])
         force = self.gain * ctrl
         if self.bias is not None:
             b0, b1, b2 = self.bias
@@ -109,7 +111,7 @@ class _Forces:
             bias += b2 * (self.gear * joint_qvel)
             force += bias
         if self.force_range is not None:
-            force = np.clip(force, *self.force_range)
+            force = np.minimum(np.maximum(force, self.force_range[0]), self.force_range[1])
         return force
 
 
@@ -148,8 +150,8 @@ class StateColumns:
 
     Built once per model (everything read from the ``MjModel`` is read here); each call is a few numpy
     operations on the episode's arrays, cheap enough to run in the native backend's worker threads
-    right after each episode. Raises ``ValueError`` where the model's sensors do not end with actuator forces
-and such others."""
+    right after each episode. Raises ``ValueError`` where the model's sensors do not end with a run of
+    these (with the actuator forces among them)."""
 
     def __init__(self, model: mujoco.MjModel):
         m = model
