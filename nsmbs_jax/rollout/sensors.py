@@ -163,7 +163,8 @@ class StateColumns:
             raise ValueError("unexpected mjSTATE_FULLPHYSICS layout")
         types = m.sensor_type.tolist()
         FRC, CLOCK = int(mujoco.mjtSensor.mjSENS_ACTUATORFRC), int(mujoco.mjtSensor.mjSENS_CLOCK)
-        derived = lambda k: types[k] in (FRC, CLOCK) or _free_origin(m, k) is not None
+        origin = [_free_origin(m, k) for k in range(m.nsensor)]  # qpos address, or None
+        derived = lambda k: types[k] in (FRC, CLOCK) or origin[k] is not None
         first = m.nsensor  # the trailing sensors that are all derived from the state
         while first and derived(first - 1):
             first -= 1
@@ -172,14 +173,14 @@ class StateColumns:
         self.ncols = int(m.nsensordata - m.sensor_adr[first])
         col = lambda k: int(m.sensor_adr[k] - m.sensor_adr[first])
         ks = [k for k in range(first, m.nsensor) if types[k] == FRC]
-        origins = [k for k in range(first, m.nsensor) if _free_origin(m, k) is not None]
+        origins = [k for k in range(first, m.nsensor) if origin[k] is not None]
         self.clock = [col(k) for k in range(first, m.nsensor) if types[k] == CLOCK]
         self.acts = m.sensor_objid[ks].copy()
         jnt = m.actuator_trnid[self.acts, 0]
         # the state's columns read, one a row: each actuator's joint position, then each one's velocity,
         # the time, then the three coordinates of each free-joint origin
         self.index = np.concatenate([t0 + m.jnt_qposadr[jnt], q0 + m.jnt_dofadr[jnt], [0]]
-                                    + [t0 + _free_origin(m, k) + np.arange(3) for k in origins]).astype(np.intp)
+                                    + [t0 + origin[k] + np.arange(3) for k in origins]).astype(np.intp)
         self.cols = np.array([col(k) for k in ks])
         self.origin_cols = np.array([col(k) + i for k in origins for i in range(3)], np.intp)
         kinds = [_kind(m, a) for a in self.acts]
@@ -236,17 +237,20 @@ def parse(scene, model: mujoco.MjModel, sd, xp=np) -> Record:
     cols = [sd[..., m.sensor_adr[k]: m.sensor_adr[k] + m.sensor_dim[k]] for k in range(m.nsensor)]
     ee_pos, ee_quat = cols[0], cols[1]
     found = lambda c: c[..., 0] > 0
-    nearest = lambda c: xp.where(found(c), xp.maximum(-c[..., 1], 0.0), 0.0)  # penetration, >= 0
+    nearest = lambda c, f: xp.where(f, xp.maximum(-c[..., 1], 0.0), 0.0)  # penetration (>= 0) where found
+    parts = xp.zeros(sd.shape[:2], np.int32)
     if scene.obj.has_parts:  # the hand on each part, one sensor each, and no sensor on the whole mug
         on = cols[2:6]
-        touch = found(on[0]) | found(on[1]) | found(on[2]) | found(on[3])
-        pen = xp.maximum(xp.maximum(nearest(on[0]), nearest(on[1])), xp.maximum(nearest(on[2]), nearest(on[3])))
-        parts = xp.zeros(sd.shape[:2], np.int32)
+        f = [found(c) for c in on]
+        touch = (f[0] | f[1]) | (f[2] | f[3])
+        pen = xp.maximum(xp.maximum(nearest(on[0], f[0]), nearest(on[1], f[1])),
+                         xp.maximum(nearest(on[2], f[2]), nearest(on[3], f[3])))
         for k in range(4):
-            parts = parts | xp.where(found(on[k]), 1 << k, 0).astype(np.int32)
+            parts = parts | xp.where(f[k], 1 << k, 0).astype(np.int32)
         i = 6
     else:
-        touch, pen, parts, i = found(cols[2]), nearest(cols[2]), xp.zeros(sd.shape[:2], np.int32), 3
+        touch = found(cols[2])
+        pen, i = nearest(cols[2], touch), 3
     obj_table, obj_floor, robot_table, self_c = (found(cols[k]) for k in range(i, i + 4))
     obj_pos = cols[i + 4]
     a = m.sensor_adr[i + 5]
