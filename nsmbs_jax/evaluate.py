@@ -117,17 +117,32 @@ class Evaluator:
         out = jax.lax.map(one_chunk, genomes.reshape(((B + pad) // c, c) + genomes.shape[1:]))
         return jax.tree.map(lambda x: x.reshape((B + pad,) + x.shape[2:])[:B], out)
 
-    def _in_chunks(self, f, *args, c=None):
+    def _in_chunks(self, f, *args, c=None, rows=None):
         """``f`` (jitted, batch-first) applied to slices of ``c`` (default ``chunk``) rows of ``args``
         (the last one padded), results joined: each genome goes through one compiled program of one
         shape whatever batch it came in, so its result does not depend on the batch (a jitted function
-        of a whole batch may round differently at another batch size, as jaxlib 0.11's CPU compiler does)."""
-        B = jax.tree.leaves(args)[0].shape[0]
+        of a whole batch may round differently at another batch size, as jaxlib 0.11's CPU compiler does).
+        ``rows``: the batch B, where some ``args`` already hold the padded B + pad rows (those are used
+        as they are: each row's result depends on that row alone); the others are padded with copies
+        of their first row."""
+        B = rows or jax.tree.leaves(args)[0].shape[0]
         c = c or self.chunk
         pad = (-B) % c
-        args = jax.tree.map(lambda x: np.concatenate([x, np.repeat(x[:1], pad, 0)]) if pad else x, args)
+        args = jax.tree.map(lambda x: np.concatenate([x, np.repeat(x[:1], pad, 0)]) if pad and x.shape[0] == B else x, args)
         parts = [f(*jax.tree.map(lambda x: x[i:i + c], args)) for i in range(0, B + pad, c)]
         return jax.tree.map(lambda *p: jnp.concatenate(p)[:B], *parts)
+
+    def _record_rows(self, rows: int, N: int) -> Record:
+        """The native backend's record of a batch for its outcome: ``rows`` episodes of N steps (the batch
+        and the last chunk's padding), kept between calls, in the dtypes the outcome reads (float32, the
+        same bits as jax's own conversion of the float64 record), so that neither a padded copy nor a
+        float64 record of the batch is made. Rows past the batch hold zeros or earlier episodes."""
+        kept = getattr(self, "_kept_record", None)
+        if kept is None or kept[0].shape[0] < rows or kept[0].shape[1] != N:
+            like = self._native.parse(np.zeros((1, N, self._native.model.nsensordata)))
+            dt = lambda x: np.float32 if x.dtype == np.float64 else x.dtype
+            kept = self._kept_record = Record(*(np.zeros((rows,) + x.shape[1:], dt(x)) for x in like))
+        return Record(*(x[:rows] for x in kept))
 
     def controls(self, genomes) -> tuple[jnp.ndarray, jnp.ndarray]:
         """Per-step controls ``[B, N, nu]`` and ``t_grasp`` ``[B]`` of a batch of (checked) genomes, the
@@ -153,8 +168,9 @@ class Evaluator:
         g = self.check(genomes)
         if self.backend == "native":
             ctrl, tg = self.controls(g)
-            rec = self._native.run(np.asarray(ctrl))
-            out = self._in_chunks(self._outcome, rec, np.asarray(tg))
+            B, c = g.shape[0], self.chunk
+            rec = self._native.run(np.asarray(ctrl), out=self._record_rows(B + (-B) % c, ctrl.shape[1]))
+            out = self._in_chunks(self._outcome, rec, np.asarray(tg), rows=B)
         else:
             out = self._jit_pure(jnp.asarray(g, jnp.float32))
         # Synchronous on both paths (the outcome is jitted, so jax would return before it is computed):

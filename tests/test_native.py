@@ -44,3 +44,28 @@ def test_listed_contact_pairs_keep_the_bits(key):
     np.testing.assert_array_equal(nat.rollout(ctrl), ref)
     np.testing.assert_array_equal(NativeEvaluator(ev.scene, threads=1).rollout(ctrl), ref)
     assert nat.parse(ref).touch.any()
+
+
+@pytest.mark.parametrize("lean", [True, False])
+def test_run_parses_each_episode_as_the_whole_batch_parse_does(lean, monkeypatch):
+    """``run`` parses each episode from a row of its worker's own (kept between calls, in pieces of
+    ``chunk`` episodes) into the record: the bits of ``parse`` of the whole batch's sensor data, also
+    into a kept float32 record and on the second call with another batch size; and with all the record's
+    sensors in C (a model whose actuator forces cannot be taken from the state)."""
+    from nsmbs_jax.rollout import native, sensors
+    ev = evaluator("kuka_iiwa14", "mug", "native")
+    if not lean:
+        monkeypatch.setattr(sensors, "forces_from_state", lambda m: False)
+    nat = NativeEvaluator(ev.scene, threads=2, chunk=2)
+    assert nat._lean == lean and (nat.sim_model.nsensordata < nat.model.nsensordata) == lean
+    g = np.random.default_rng(3).uniform(-1, 1, (5, ev.genome_size))
+    ctrl = np.asarray(ev.controls(g)[0], np.float64)
+    whole = nat.parse(nat.rollout(ctrl))
+    for c in (ctrl, ctrl[3:], ctrl):
+        got = nat.run(c)
+        for x, y in zip(got, whole):
+            np.testing.assert_array_equal(x, y[5 - len(c):] if c is not ctrl else y)
+    kept = native.Record(*(np.zeros((7,) + x.shape[1:], np.float32 if x.dtype == np.float64 else x.dtype) for x in whole))
+    nat.run(ctrl, out=kept)
+    for x, y in zip(kept, whole):
+        np.testing.assert_array_equal(x[:5], y.astype(x.dtype))

@@ -51,40 +51,62 @@ class NativeEvaluator:
         self.chunk = chunk
         self._datas = [mujoco.MjData(self.sim_model) for _ in range(self.threads)]
         self._pool = None
+        self._bufs = {}
         d = mujoco.MjData(self.model)
         mujoco.mj_resetDataKeyframe(self.model, d, scene.start_key)
         self._spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
         self.initial_state = np.zeros(mujoco.mj_stateSize(self.model, self._spec))
         mujoco.mj_getState(self.model, d, self.initial_state, self._spec)
 
+    def _buffer(self, name: str, shape: tuple) -> np.ndarray:
+        """A float64 array of ``shape`` kept between calls (a view of the first ``shape[0]`` rows of the
+        largest one asked for so far), so that a run's working memory is its chunk's, not its batch's."""
+        b = self._bufs.get(name)
+        if b is None or b.shape[0] < shape[0] or b.shape[1:] != tuple(shape[1:]):
+            b = self._bufs[name] = np.zeros(shape)
+        return b[:shape[0]]
+
     def rollout(self, ctrl: np.ndarray, each=None) -> np.ndarray:
         """ctrl [B, N, nu] -> sensordata [B, N, nsensordata] of the record's model (:attr:`model`), as if
         its sensors had all run in C (the C threads write the sensors they run straight into the array
         when :attr:`sim_model` has all the record's sensors). ``each(j, sd)``: called with episode j's
         finished ``sensordata [1, N, nsensordata]`` in the worker thread that ran it."""
+        B, N, _ = np.shape(ctrl)
+        sens = np.empty((B, N, self.model.nsensordata))
+        self._run(ctrl, each, sens)
+        return sens
+
+    def _run(self, ctrl, each, sens=None):
+        """Runs ``ctrl [B, N, nu]`` in pieces of :attr:`chunk` episodes; ``each(j, sd)`` gets episode j's
+        ``sensordata [1, N, nsensordata]`` of the record's model in the worker thread that ran it: a row
+        of ``sens [B, N, nsensordata]`` when given, else a row of the worker's own that its next episode
+        overwrites, so that :meth:`run` never holds the whole batch's sensor data (0.5 MB an episode on
+        Kuka + mug). The C threads' outputs and these rows are kept between calls (:meth:`_buffer`)."""
         ctrl = np.ascontiguousarray(ctrl, dtype=np.float64)
         B, N, _ = ctrl.shape
-        sens = np.empty((B, N, self.model.nsensordata))
-        m, lean = self.sim_model, self._lean
-        if lean:
-            c0 = min(self.chunk, B)
-            part = np.empty((c0, N, m.nsensordata))
-            state = np.empty((c0, N, self.initial_state.size))
-        k = m.nsensordata
+        m, lean, k = self.sim_model, self._lean, self.sim_model.nsensordata
+        c0 = min(self.chunk, B)
+        direct = sens is not None and not lean  # the C threads write the record's sensors themselves
+        part = None if direct else self._buffer("sensordata", (c0, N, k))
+        state = self._buffer("state", (c0, N, self.initial_state.size)) if lean else None
+        rows = self._buffer("rows", (self.threads, N, self.model.nsensordata)) if lean and sens is None else None
         for i in range(0, B, self.chunk):
             c = ctrl[i:i + self.chunk]
             nb = c.shape[0]
-            done = sens[i:i + nb]
 
-            def finish(j, c=c, done=done, i=i):  # in the worker thread, while the others simulate
+            def finish(j, w, c=c, i=i):  # in worker w's thread, while the others simulate
+                row = sens[i + j:i + j + 1] if sens is not None else rows[w:w + 1] if lean else part[j:j + 1]
                 if lean:
-                    done[j, :, :k] = part[j]
-                    self._columns(c[j:j + 1], state[j:j + 1], self.initial_state, out=done[j:j + 1, :, k:])
+                    row[..., :k] = part[j]
+                    self._columns(c[j:j + 1], state[j:j + 1], self.initial_state, out=row[..., k:])
+                elif not direct and sens is not None:
+                    row[...] = part[j]
                 if each is not None:
-                    each(i + j, done[j:j + 1])
-            out = dict(sensordata=part[:nb], state=state[:nb]) if lean else dict(sensordata=done)
+                    each(i + j, row)
+            out = dict(sensordata=sens[i:i + nb] if direct else part[:nb])
+            if lean:
+                out["state"] = state[:nb]
             self._episodes(c, out, finish if lean or each is not None else None)
-        return sens
 
     def _episodes(self, ctrl, out, then=None):
         """:func:`run_episodes` of :attr:`sim_model` from :attr:`initial_state`, on this evaluator's
@@ -93,20 +115,22 @@ class NativeEvaluator:
             self._pool = ThreadPoolExecutor(self.threads, thread_name_prefix="nsmbs-native")
         run_episodes(self.sim_model, self._datas, self.initial_state[None], ctrl, out, self._pool, then)
 
-    def run(self, ctrl: np.ndarray) -> Record:
+    def run(self, ctrl: np.ndarray, out: Record | None = None) -> Record:
         """ctrl [B, N, nu] -> :class:`Record` of numpy arrays [B, N, ...]: each episode parsed in its worker
         thread right after it ran, while its sensor data is still in the core's cache (and, on several
         threads, while the others simulate); the same bits as :meth:`parse` of the whole batch, since
-        every field is computed per episode."""
+        every field is computed per episode. ``out``: a Record of arrays with at least B rows to write
+        the episodes into (cast to their dtypes), e.g. kept between calls; by default new arrays."""
         B, N, _ = np.shape(ctrl)
-        like = self.parse(np.zeros((1, N, self.model.nsensordata)))
-        rec = Record(*(np.empty((B,) + x.shape[1:], x.dtype) for x in like))
+        if out is None:
+            like = self.parse(np.zeros((1, N, self.model.nsensordata)))
+            out = Record(*(np.empty((B,) + x.shape[1:], x.dtype) for x in like))
 
         def each(j, sd):
-            for out, x in zip(rec, self.parse(sd)):
-                out[j] = x[0]
-        self.rollout(ctrl, each)
-        return rec
+            for o, x in zip(out, self.parse(sd)):
+                o[j] = x[0]
+        self._run(ctrl, each)
+        return out
 
     def parse(self, sd: np.ndarray) -> Record:
         return sensors.parse(self.scene, self.model, sd)
@@ -117,22 +141,24 @@ def run_episodes(model, datas, init, ctrl, out, pool=None, then=None):
     warm start into the arrays ``out`` (``mujoco.rollout`` outputs [nb, N, ...]), one episode per
     call on a freshly reset ``MjData`` (which trees sleep is not part of the state that
     ``mujoco.rollout`` sets), each of ``datas`` on a thread of ``pool`` (or all on this thread when
-    there is no pool or one episode); ``then(j)`` runs on the same thread after episode j (numpy
+    there is no pool or one episode); ``then(j, w)`` runs on the same thread after episode j, w the
+    index in ``datas`` of the ``MjData`` that ran it (numpy
     releases the GIL in its loops)."""
     (nb, N, _), one = ctrl.shape, init.shape[0] == 1
     warm = np.zeros((1, model.nv))
     todo = itertools.count()
 
-    def work(d):
+    def work(w):
+        d = datas[w]
         while (j := next(todo)) < nb:
             mujoco.mj_resetData(model, d)
             mj_rollout.rollout([model], [d], init if one else init[j:j + 1], ctrl[j:j + 1], nstep=N, skip_checks=True,
                                initial_warmstart=warm, **{k: v[j:j + 1] for k, v in out.items()})
             if then is not None:
-                then(j)
+                then(j, w)
     n = min(len(datas), nb)
     if pool is None or n == 1:
-        work(datas[0])
+        work(0)
         return
-    for f in [pool.submit(work, d) for d in datas[:n]]:
+    for f in [pool.submit(work, w) for w in range(n)]:
         f.result()
