@@ -94,7 +94,7 @@ class NativeEvaluator:
             c = ctrl[i:i + self.chunk]
             nb = c.shape[0]
 
-            def finish(j, w, c=c, i=i):  # in worker w's thread, while the others simulate
+            def finish(j, w, c=c, i=i):  # in worker w's thread, once it has run its episodes of this piece
                 row = sens[i + j:i + j + 1] if sens is not None else rows[w:w + 1] if lean else part[j:j + 1]
                 if lean:
                     row[..., :k] = part[j]
@@ -116,10 +116,9 @@ class NativeEvaluator:
         run_episodes(self.sim_model, self._datas, self.initial_state[None], ctrl, out, self._pool, then)
 
     def run(self, ctrl: np.ndarray, out: Record | None = None) -> Record:
-        """ctrl [B, N, nu] -> :class:`Record` of numpy arrays [B, N, ...]: each episode parsed in its worker
-        thread right after it ran, while its sensor data is still in the core's cache (and, on several
-        threads, while the others simulate); the same bits as :meth:`parse` of the whole batch, since
-        every field is computed per episode. ``out``: a Record of arrays with at least B rows to write
+        """ctrl [B, N, nu] -> :class:`Record` of numpy arrays [B, N, ...]: each episode parsed, one at a time,
+        in the worker thread that ran it (on several threads, in parallel); the same bits as :meth:`parse`
+        of the whole batch, since every field is computed per episode. ``out``: a Record of arrays with at least B rows to write
         the episodes into (cast to their dtypes), e.g. kept between calls; by default new arrays."""
         B, N, _ = np.shape(ctrl)
         if out is None:
@@ -141,20 +140,25 @@ def run_episodes(model, datas, init, ctrl, out, pool=None, then=None):
     warm start into the arrays ``out`` (``mujoco.rollout`` outputs [nb, N, ...]), one episode per
     call on a freshly reset ``MjData`` (which trees sleep is not part of the state that
     ``mujoco.rollout`` sets), each of ``datas`` on a thread of ``pool`` (or all on this thread when
-    there is no pool or one episode); ``then(j, w)`` runs on the same thread after episode j, w the
-    index in ``datas`` of the ``MjData`` that ran it (numpy
-    releases the GIL in its loops)."""
+    there is no pool or one episode); ``then(j, w)`` runs on the same thread for each episode j it ran,
+    once it has run them all, w the index in ``datas`` of the ``MjData`` that ran it (numpy releases the
+    GIL in its loops). Not right after each episode: numpy's passes over an episode's arrays push the
+    ``MjData`` out of the core's caches, and the next episode paid for it: the whole evaluation was 2 to
+    4 % faster this way (Kuka + mug and Pepper + cube on one thread, Kuka + cube on two; RESULTS.md,
+    session 21)."""
     (nb, N, _), one = ctrl.shape, init.shape[0] == 1
     warm = np.zeros((1, model.nv))
     todo = itertools.count()
 
     def work(w):
-        d = datas[w]
+        d, mine = datas[w], []
         while (j := next(todo)) < nb:
             mujoco.mj_resetData(model, d)
             mj_rollout.rollout([model], [d], init if one else init[j:j + 1], ctrl[j:j + 1], nstep=N, skip_checks=True,
                                initial_warmstart=warm, **{k: v[j:j + 1] for k, v in out.items()})
-            if then is not None:
+            mine.append(j)
+        if then is not None:
+            for j in mine:
                 then(j, w)
     n = min(len(datas), nb)
     if pool is None or n == 1:

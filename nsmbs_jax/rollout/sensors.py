@@ -149,8 +149,8 @@ class StateColumns:
       an episode not ``finite`` from step k on, never later than the clock sensor would.
 
     Built once per model (everything read from the ``MjModel`` is read here); each call is a few numpy
-    operations on the episode's arrays, cheap enough to run in the native backend's worker threads
-    right after each episode. Raises ``ValueError`` where the model's sensors do not end with a run of
+    operations on the episode's arrays, cheap enough to run in the native backend's worker threads,
+    one episode at a time. Raises ``ValueError`` where the model's sensors do not end with a run of
     these (with the actuator forces among them)."""
 
     def __init__(self, model: mujoco.MjModel):
