@@ -101,8 +101,8 @@ class _Forces:
     def __call__(self, ctrl, joint_qpos, joint_qvel):
         # a clamp as maximum then minimum, MuJoCo's mju_clip bit for bit (NaN passes through both), and
         # several times cheaper than np.clip on these small arrays; every operation after the first of a
-        # term writes into that term's own new array (three arrays a call instead of nine: about 40 % less
-        # time on an episode's rows, and less of the core's cache taken from the C rollouts)
+        # term writes into that term's own new array (three arrays a call instead of nine: the state columns
+        # of a Kuka + mug episode took 423 instead of 448 microseconds, Pepper + cube 528 instead of 575)
         shape = np.broadcast_shapes(np.shape(ctrl), np.shape(joint_qpos), np.shape(joint_qvel), np.shape(self.gain))
         own = lambda x: x if isinstance(x, np.ndarray) and x.shape == shape else None
         if self.ctrl_range is not None:
