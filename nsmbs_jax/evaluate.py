@@ -139,9 +139,7 @@ class Evaluator:
         float64 record of the batch is made. Rows past the batch hold zeros or earlier episodes."""
         kept = getattr(self, "_kept_record", None)
         if kept is None or kept[0].shape[0] < rows or kept[0].shape[1] != N:
-            like = self._native.parse(np.zeros((1, N, self._native.model.nsensordata)))
-            dt = lambda x: np.float32 if x.dtype == np.float64 else x.dtype
-            kept = self._kept_record = Record(*(np.zeros((rows,) + x.shape[1:], dt(x)) for x in like))
+            kept = self._kept_record = self._native.new_record(rows, N, np.float32)
         return Record(*(x[:rows] for x in kept))
 
     def controls(self, genomes) -> tuple[jnp.ndarray, jnp.ndarray]:

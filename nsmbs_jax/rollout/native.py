@@ -95,12 +95,12 @@ class NativeEvaluator:
             nb = c.shape[0]
 
             def finish(j, w, c=c, i=i):  # in worker w's thread, once it has run its episodes of this piece
-                row = sens[i + j:i + j + 1] if sens is not None else rows[w:w + 1] if lean else part[j:j + 1]
-                if lean:
+                if lean:  # the C threads' sensors, then the columns taken from the state
+                    row = sens[i + j:i + j + 1] if sens is not None else rows[w:w + 1]
                     row[..., :k] = part[j]
                     self._columns(c[j:j + 1], state[j:j + 1], self.initial_state, out=row[..., k:])
-                elif not direct and sens is not None:
-                    row[...] = part[j]
+                else:  # the C threads wrote all the record's sensors
+                    row = sens[i + j:i + j + 1] if direct else part[j:j + 1]
                 if each is not None:
                     each(i + j, row)
             out = dict(sensordata=sens[i:i + nb] if direct else part[:nb])
@@ -118,18 +118,25 @@ class NativeEvaluator:
     def run(self, ctrl: np.ndarray, out: Record | None = None) -> Record:
         """ctrl [B, N, nu] -> :class:`Record` of numpy arrays [B, N, ...]: each episode parsed, one at a time,
         in the worker thread that ran it (on several threads, in parallel); the same bits as :meth:`parse`
-        of the whole batch, since every field is computed per episode. ``out``: a Record of arrays with at least B rows to write
-        the episodes into (cast to their dtypes), e.g. kept between calls; by default new arrays."""
+        of the whole batch, since every field is computed per episode. ``out``: a Record of arrays with
+        at least B rows to write the episodes into (cast to their dtypes; :meth:`new_record`), e.g. kept
+        between calls; by default new arrays."""
         B, N, _ = np.shape(ctrl)
         if out is None:
-            like = self.parse(np.zeros((1, N, self.model.nsensordata)))
-            out = Record(*(np.empty((B,) + x.shape[1:], x.dtype) for x in like))
+            out = self.new_record(B, N)
 
         def each(j, sd):
             for o, x in zip(out, self.parse(sd)):
                 o[j] = x[0]
         self._run(ctrl, each)
         return out
+
+    def new_record(self, rows: int, N: int, floats=np.float64) -> Record:
+        """A zeroed :class:`Record` of ``rows`` episodes of N steps in :meth:`parse`'s dtypes, its float
+        fields in ``floats``."""
+        like = self.parse(np.zeros((1, N, self.model.nsensordata)))
+        dtype = lambda x: floats if x.dtype == np.float64 else x.dtype
+        return Record(*(np.zeros((rows,) + x.shape[1:], dtype(x)) for x in like))
 
     def parse(self, sd: np.ndarray) -> Record:
         return sensors.parse(self.scene, self.model, sd)
