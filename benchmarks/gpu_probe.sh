@@ -33,6 +33,8 @@
 #       cputhreads the native backend's C rollouts at $CTHREADS threads on the host's CPU
 #             (benchmarks/native_threads.py): plain vs sensor model, fresh vs reused outputs, thread pool,
 #             per-episode raw; $CVARIANTS picks some of them
+#       mjxbudget MJX-JAX's rollout with the robot's contact budget against none (benchmarks/mjx_budget.py),
+#             alternating in one process, at $MBATCHES (default 4096 16384), episodes cut to $STEPS (200)
 #       setup only the installs (and keeping .wpa's part for the next call)
 # Each part has its own timeout (env *_TIMEOUT) so that a call ends inside the device's 600 s.
 set -u
@@ -182,9 +184,13 @@ print(min(r, key=lambda x: x['rollout_s'])['warp_unroll'] if r else 1)")
     JAX_PLATFORMS=cpu timeout ${CT_TIMEOUT:-400} python3 benchmarks/native_threads.py kuka_iiwa14/cube --batch ${CBATCH:-64} \
       --threads ${CTHREADS:-1 2 4 8} --repeats ${REPEATS:-5} ${CVARIANTS:+--variants $CVARIANTS} 2>&1 | grep -v -i warning | tee -a "$OUT/cputhreads.md"
     ;;
+  mjxbudget)
+    timeout ${MB_TIMEOUT:-500} python3 benchmarks/mjx_budget.py --scenes ${MSCENES:-kuka_iiwa14/cube} --batches ${MBATCHES:-4096 16384} \
+      --steps ${STEPS:-200} --repeats ${REPEATS:-3} --json "$OUT/mjx_budget.json" 2>&1 | quiet 12
+    ;;
   setup)
     ;;
   *)
-    echo "unknown mode $1 (mjx, warp, wphys, wgraph, wcause, split, cli, chunks, stages, unroll, cputhreads, setup)"; exit 2
+    echo "unknown mode $1 (mjx, warp, wphys, wgraph, wcause, split, cli, chunks, stages, unroll, cputhreads, mjxbudget, setup)"; exit 2
     ;;
 esac

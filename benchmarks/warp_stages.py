@@ -31,7 +31,7 @@ import warp as wp
 from nsmbs_jax.bench import alternating
 from nsmbs_jax.evaluate import make_evaluator
 from nsmbs_jax.scenes.compose import SLEEP_FLAG, awake
-from nsmbs_jax.rollout.warp_backend import CONTACTS_PER_WORLD, constraint_budget
+from nsmbs_jax.rollout.warp_backend import constraint_budget
 from nsmbs_jax.rollout.warp_raw import set_ctrl
 
 
@@ -111,7 +111,8 @@ class World:
         self.mw.opt.warn_overflow = 0
         if after:
             after(self.mw)
-        self.d = mjw.make_data(m, nworld=B, naconmax=CONTACTS_PER_WORLD * B, njmax=constraint_budget(m))
+        k = scene.contact_budget
+        self.d = mjw.make_data(m, nworld=B, naconmax=k * B, njmax=constraint_budget(m, k))
         self.u = wp.array(np.asarray(ctrl, np.float32))
         self.t = wp.zeros(1, dtype=int)
         self.B, self.N, self.nu = B, N, nu

@@ -78,6 +78,20 @@ def test_sleep_gain_runs_tiny(tmp_path):
     assert 0 <= row["near_flips"] <= 3 and row["near_touched"] <= 3
 
 
+@pytest.mark.timeout(600)
+def test_mjx_budget_runs_tiny(tmp_path):
+    """The MJX contact-budget benchmark at a tiny size: both variants timed, the budget's world smaller."""
+    sys.path.insert(0, os.path.join(ROOT, "benchmarks"))
+    from mjx_budget import main
+    js = tmp_path / "b.json"
+    assert main(["--scenes", "kuka_iiwa14/sphere", "--batches", "2", "--steps", "3", "--repeats", "1", "--json", str(js)]) == 0
+    rows = {r["variant"]: r for r in json.load(open(js))}
+    assert set(rows) == {"budget", "none"}
+    assert rows["budget"]["contact_slots"] < rows["none"]["contact_slots"]
+    assert rows["budget"]["constraint_rows"] < rows["none"]["constraint_rows"]
+    assert rows["none"]["speedup_over_none"] == 1.0 and rows["budget"]["steps_per_s"] > 0
+
+
 @pytest.fixture(scope="module")
 def run_with_repertoire(tmp_path_factory):
     """A run directory whose repertoire holds the committed Kuka + cube grasp fixture."""

@@ -124,8 +124,8 @@ def test_solver_iteration_cap_is_not_an_overflow(monkeypatch):
     m.opt.tolerance = 0.0
     mx = warp_backend.put_model(m)
     monkeypatch.setattr(warp_backend, "put_scene", lambda s: (m, mx))
-    d = mjx.make_data(m, impl="warp", naconmax=2 * warp_backend.CONTACTS_PER_WORLD,
-                      njmax=warp_backend.constraint_budget(m))
+    k = scene.contact_budget
+    d = mjx.make_data(m, impl="warp", naconmax=2 * k, njmax=warp_backend.constraint_budget(m, k))
     d = d.replace(qpos=jnp.asarray(scene.initial_qpos(), jnp.float32))
     bits = int(jax.jit(lambda d: jax.lax.fori_loop(0, 5, lambda i, d: mjx.step(mx, d), d)._impl.overflow)(d))
     assert bits & warp_backend.not_an_overflow(), "the capped solver set no iteration bit"

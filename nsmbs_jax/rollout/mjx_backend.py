@@ -1,7 +1,8 @@
 """MJX backend: ``jax.lax.scan`` over steps, ``vmap`` over the batch; jit-compilable inside a larger program.
 
 The record is computed from MJX's fixed-size contact list with the same rules as the native
-backend's sensors (``record.contact_flags``).
+backend's sensors (``record.contact_flags``). That list is capped at the scene's
+``contact_budget`` per contact dimension (:func:`mjx_model`).
 """
 from __future__ import annotations
 
@@ -16,14 +17,49 @@ from mujoco import mjx
 from .record import Record, contact_flags
 
 
+def mjx_model(scene) -> mujoco.MjModel:
+    """The MjModel that MJX steps: the scene's, with sleeping off (``scenes.awake``) and MJX's
+    ``max_contact_points`` set to ``Scene.contact_budget``.
+
+    Without it, MJX's JAX implementation gives every contact point that every candidate geom pair
+    could make a slot, and constraint rows for it, at every step: 98 slots and 343 rows on Kuka +
+    cube, 764 and 3,007 on Kuka + mug, where MJX's own fixture grasps meet at most 12 and 33 active
+    contacts. With it, MJX keeps the ``contact_budget`` most penetrating contacts of each contact
+    dimension (32 and 64 there); contacts that are not active exert no force, so while no more than
+    that many are active the physics is the same (up to the order of the sums). A step where the
+    budget may have dropped an active contact is caught by :func:`budget_full`. The speed it buys:
+    ``benchmarks/mjx_budget.py`` (RESULTS.md, session 22)."""
+    from ..scenes import awake
+    spec = scene.spec.copy()
+    spec.add_numeric(name="max_contact_points", data=[scene.contact_budget])
+    return awake(spec.compile())
+
+
+def capped_ends(scene) -> np.ndarray:
+    """Indices, in MJX's capped contact list, of the last contact of each contact dimension whose
+    candidates outnumber the budget (MJX lists the contacts by dimension, each capped group sorted
+    from the most penetrating: ``top_k``)."""
+    full = np.asarray(mjx.make_data(scene.model)._impl.contact.dim)
+    dims = np.asarray(mjx.make_data(mjx_model(scene))._impl.contact.dim)
+    budget = scene.contact_budget
+    return np.array([np.flatnonzero(dims == c)[-1] for c in np.unique(dims) if (full == c).sum() > budget],
+                    dtype=np.int32)
+
+
+def budget_full(active, ends) -> jnp.ndarray:
+    """Whether a capped group's least penetrating kept contact is active (``active [C]``, ``ends`` from
+    :func:`capped_ends`): then more contacts of its dimension may have been active than the budget
+    kept, and the step is not to be trusted."""
+    return active[ends].any() if len(ends) else jnp.zeros((), bool)
+
+
 @functools.lru_cache(maxsize=16)
 def put_scene(scene):
-    """The scene's MjModel on the device (``mjx.put_model``, sleeping off: ``scenes.awake``); raises a
-    one-line error if MJX cannot run it."""
+    """:func:`mjx_model` of the scene on the device (``mjx.put_model``); raises a one-line error if MJX
+    cannot run it."""
     from ..errors import InputError
-    from ..scenes import awake
     try:
-        return mjx.put_model(awake(scene.model))
+        return mjx.put_model(mjx_model(scene))
     except Exception as exc:
         raise InputError(f"MJX cannot run scene {scene.name}: {str(exc).splitlines()[0]}") from None
 
@@ -35,6 +71,7 @@ def make_rollout(scene):
     geom_class = jnp.asarray(scene.geom_class)
     geom_part = jnp.asarray(scene.geom_part)
     obj, ee = scene.object_body, scene.ee_body
+    ends = jnp.asarray(capped_ends(scene))
     d0 = mjx.make_data(mx)
     d0 = d0.replace(qpos=jnp.asarray(scene.initial_qpos()), ctrl=jnp.asarray(scene.ctrl_open))
 
@@ -45,7 +82,7 @@ def make_rollout(scene):
         c = d._impl.contact
         active = (c.dist - c.includemargin) <= 0
         flags = contact_flags(geom_class, geom_part, c.geom[:, 0], c.geom[:, 1], c.dist, active)
-        finite = jnp.isfinite(d.qpos).all() & jnp.isfinite(d.qvel).all()
+        finite = jnp.isfinite(d.qpos).all() & jnp.isfinite(d.qvel).all() & ~budget_full(active, ends)
         rec = Record(obj_pos=d.xpos[obj], ee_pos=d.xpos[ee], ee_quat=d.xquat[ee], touch=flags["touch"], pen=flags["pen"],
                      obj_table=flags["obj_table"], obj_floor=flags["obj_floor"], robot_table=flags["robot_table"],
                      self_contact=flags["self_contact"], parts=flags["parts"].astype(jnp.int32),

@@ -6,7 +6,7 @@ scene with the record's sensors (``rollout.sensors.sensor_model``), so its recor
 same contact, frame and actuator-force sensors as the native backend's, parsed by the same code.
 
 MuJoCo Warp keeps one contact pool for all worlds of a call and a fixed constraint budget per
-world: :data:`CONTACTS_PER_WORLD` and :func:`constraint_budget` size them from the scene. An
+world: ``Scene.contact_budget`` and :func:`constraint_budget` size them. An
 episode whose world overflows a budget (MuJoCo Warp's ``overflow`` bits, less the two that only
 say the solver or its line search used all its iterations, :func:`not_an_overflow`, as MuJoCo's C
 solver may do on any step) is marked not ``finite`` from that step on, so it counts as unstable,
@@ -30,11 +30,6 @@ from ..scenes import awake
 from . import sensors
 from .record import Record
 
-#: contact slots per world in MuJoCo Warp's shared pool (the 15 scenes peak at 4 to 18 contacts
-#: in random episodes; a firm grasp adds a few per finger pad)
-CONTACTS_PER_WORLD = 48
-
-
 def not_an_overflow() -> int:
     """MuJoCo Warp's overflow bits that are not overflows: the constraint solver or its line search
     stopped at its iteration cap (the result is the solver's best so far, as in MuJoCo's C solver)."""
@@ -42,7 +37,7 @@ def not_an_overflow() -> int:
     return int(t.ITERATIONS | t.LS_ITERATIONS)
 
 
-def constraint_budget(model, contacts: int = CONTACTS_PER_WORLD) -> int:
+def constraint_budget(model, contacts: int) -> int:
     """Constraint rows per world: 4 pyramidal friction rows per contact plus every joint limit and equality."""
     return 4 * contacts + 2 * int(model.njnt) + 6 * int(model.neq) + 8
 
@@ -149,11 +144,13 @@ def put_scene(scene):
 
 
 @functools.lru_cache(maxsize=64)
-def make_batch_rollout(scene, nworld: int, contacts: int = CONTACTS_PER_WORLD):
+def make_batch_rollout(scene, nworld: int, contacts: int | None = None):
     """Returns ``rollout(ctrl [nworld, N, nu]) -> Record [nworld, N, ...]`` (pure and jittable).
 
-    ``nworld`` is fixed because MuJoCo Warp sizes its contact pool for all worlds of the call.
+    ``nworld`` is fixed because MuJoCo Warp sizes its contact pool for all worlds of the call:
+    ``contacts`` (default ``Scene.contact_budget``) a world.
     """
+    contacts = contacts or scene.contact_budget
     from mujoco import mjx
     m, mx = put_scene(scene)
     real = ~not_an_overflow()

@@ -8,7 +8,7 @@ import numpy as np
 import warp as wp
 
 from ..scenes import awake
-from .warp_backend import CONTACTS_PER_WORLD, constraint_budget
+from .warp_backend import constraint_budget
 
 
 @wp.kernel
@@ -32,7 +32,8 @@ def raw_warp(scene, ctrl):
     B, N, nu = ctrl.shape
     mw = mjw.put_model(m)
     mw.opt.warn_overflow = 0
-    d = mjw.make_data(m, nworld=B, naconmax=CONTACTS_PER_WORLD * B, njmax=constraint_budget(m))
+    k = scene.contact_budget
+    d = mjw.make_data(m, nworld=B, naconmax=k * B, njmax=constraint_budget(m, k))
     q0 = wp.array(np.tile(scene.initial_qpos(), (B, 1)).astype(np.float32))
     u = wp.array(np.asarray(ctrl, np.float32))
     t = wp.zeros(1, dtype=int)

@@ -102,6 +102,13 @@ class Scene:
         return self.robot.genome_size
 
     @property
+    def contact_budget(self) -> int:
+        """Contacts one world may need at once (the robot's ``contact_budget`` times the object's
+        ``contact_factor``): MJX keeps that many of each contact dimension, MuJoCo Warp's pool that
+        many a world."""
+        return self.robot.contact_budget * self.obj.contact_factor
+
+    @property
     def start_key(self) -> int:
         return self.model.key("start").id
 

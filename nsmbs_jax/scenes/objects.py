@@ -21,12 +21,17 @@ MUG_PARTS = ("inner", "outer", "bottom", "handle")
 
 @dataclass(frozen=True)
 class ObjectSpec:
+    """One object. ``contact_factor``: how many times the robot's ``contact_budget`` its scenes need
+    (``Scene.contact_budget``): a hand around the mug's walls and handle, each made of many boxes,
+    meets more contacts at once (MJX: 33 in Kuka's fixture grasp, 12 on the cube)."""
+
     name: str
     mass: float
     size: tuple[float, float, float]  # bounding box (x, y, z), metres
     build: Callable
     description: str
     has_parts: bool = False
+    contact_factor: int = 1
 
 
 def _geom(body, name, kind, size, pos=(0, 0, 0), quat=(1, 0, 0, 0), mass=None, rgba=(0.8, 0.4, 0.2, 1)):
@@ -113,7 +118,8 @@ def build_gamepad(body):
 OBJECTS: dict[str, ObjectSpec] = {
     "cube": ObjectSpec("cube", 0.1, (0.055, 0.055, 0.055), build_cube, "5.5 cm cube, 0.1 kg"),
     "sphere": ObjectSpec("sphere", 0.1, (0.055, 0.055, 0.055), build_sphere, "5.5 cm ball, 0.1 kg"),
-    "mug": ObjectSpec("mug", 0.2, (0.08, 0.12, 0.11), build_mug, "hollow mug with handle, 8 x 11 cm, 0.2 kg", has_parts=True),
+    "mug": ObjectSpec("mug", 0.2, (0.08, 0.12, 0.11), build_mug, "hollow mug with handle, 8 x 11 cm, 0.2 kg", has_parts=True,
+                      contact_factor=2),
     "pin": ObjectSpec("pin", 0.1, (0.07, 0.07, 0.13), build_pin, "standing miniature bowling pin, 13 cm, 0.1 kg"),
     "gamepad": ObjectSpec("gamepad", 0.2, (0.1, 0.16, 0.07), build_gamepad, "gamepad with two grips, 16 x 10 x 7 cm, 0.2 kg"),
 }

@@ -56,6 +56,15 @@ class RobotSpec:
         Pepper's hand works just above the table, where the pairs' bounding spheres pass more
         capsule-table tests to the narrow phase than MuJoCo's oriented boxes do (benchmarks/RESULTS.md,
         session 17), so it keeps the broadphase.
+      contact_budget: contacts one world of this robot's scenes may need at once, with room to spare
+        (times the object's ``contact_factor``: ``Scene.contact_budget``). MJX's JAX implementation
+        keeps that many of each contact dimension, the most penetrating
+        (``rollout.mjx_backend.mjx_model``), instead of a slot for every point that every candidate
+        pair could make (98 on Kuka + cube, 764 on Kuka + mug), and an episode that fills it is marked
+        not finite, never silently wrong; MuJoCo Warp sizes its contact pool and constraint rows with
+        it. Peaks of active contacts in an episode (fixtures and random genomes): Kuka and Baxter 12 to
+        20 (MJX), and 33 on Kuka + mug (MJX); Pepper, whose fourteen finger links wrap the object, 24 on
+        the mug in MJX and 44 in native MuJoCo.
     """
 
     name: str
@@ -79,6 +88,7 @@ class RobotSpec:
     cannot_grasp: dict = field(default_factory=dict)
     description: str = ""
     listed_contacts: bool = True
+    contact_budget: int = 32
 
     @property
     def urdf_path(self) -> str:
@@ -171,6 +181,7 @@ ROBOTS: dict[str, RobotSpec] = {
         ),
         episode_s=6.25,
         listed_contacts=False,
+        contact_budget=64,
         base_pos=(0.0, 0.0, 0.0),
         table_center=(0.37, 0.15, 0.60),
         table_size=(0.4, 0.8),

@@ -1,0 +1,79 @@
+"""What MJX's contact budget buys: the ``mjx`` backend's rollout (``rollout.mjx_backend.make_rollout``)
+with the robot's ``contact_budget`` against the same rollout with a budget above every contact slot
+(MJX's JAX implementation then keeps a slot for every point of every candidate pair, as before
+session 22), in alternating rounds of one process, at each batch size.
+
+Each row: contact slots and constraint rows a world, median ms a step of the batch, physics steps/s,
+and the speed-up of the budget over no budget (median of per-round ratios).
+
+    python benchmarks/mjx_budget.py --scenes kuka_iiwa14/cube kuka_iiwa14/mug --batches 16 --steps 50
+    python benchmarks/mjx_budget.py --batches 4096 16384 --steps 200 --json out.json    # on a GPU
+"""
+import argparse
+import dataclasses
+import json
+import statistics
+import time
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+from mujoco import mjx
+
+from nsmbs_jax.bench import alternating, pair_ratio
+from nsmbs_jax.evaluate import make_evaluator
+from nsmbs_jax.rollout import mjx_backend
+
+
+def variants(scene):
+    """The scene with its robot's budget, and with one that caps nothing."""
+    slots = int(np.asarray(mjx.make_data(scene.model)._impl.contact.dim).size)
+    uncapped = dataclasses.replace(scene, robot=dataclasses.replace(scene.robot, contact_budget=slots))
+    return {"budget": scene, "none": uncapped}
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--scenes", nargs="+", default=["kuka_iiwa14/cube"])
+    p.add_argument("--batches", type=int, nargs="+", default=[16])
+    p.add_argument("--steps", type=int, default=50, help="steps of each episode (from the start of the genomes' controls)")
+    p.add_argument("--repeats", type=int, default=3)
+    p.add_argument("--json")
+    a = p.parse_args(argv)
+    rows = []
+    print(f"device {jax.devices()[0].device_kind}\n| scene | batch | budget | slots | rows | ms a step | steps/s | "
+          "speed-up over none |\n|---|---|---|---|---|---|---|---|", flush=True)
+    for key in a.scenes:
+        ev = make_evaluator(*key.split("/"), "native", threads=1)
+        for B in a.batches:
+            g = np.random.default_rng(0).uniform(-1, 1, (B, ev.genome_size))
+            ctrl = jnp.asarray(np.asarray(ev.controls(g)[0])[:, :a.steps], jnp.float32)
+            fns, info = {}, {}
+            for name, scene in variants(ev.scene).items():
+                d = mjx.make_data(mjx_backend.mjx_model(scene))
+                info[name] = (int(d._impl.contact.dist.shape[0]), int(d._impl.efc_J.shape[0]), scene.contact_budget)
+                f = jax.jit(jax.vmap(mjx_backend.make_rollout(scene)))
+                t = time.perf_counter()
+                jax.block_until_ready(f(ctrl))
+                info[name] += (time.perf_counter() - t,)
+                fns[name] = lambda f=f: jax.block_until_ready(f(ctrl))
+            names = list(fns)
+            times = dict(zip(names, alternating([fns[n] for n in names], a.repeats)))
+            for name in names:
+                slots, efc, budget, compile_s = info[name]
+                s = statistics.median(times[name])
+                row = dict(scene=key, batch=B, variant=name, contact_budget=budget, contact_slots=slots, constraint_rows=efc,
+                           steps=a.steps, ms_per_step=1e3 * s / a.steps, steps_per_s=B * a.steps / s,
+                           speedup_over_none=pair_ratio(times["none"], times[name]), compile_s=compile_s,
+                           device=jax.devices()[0].device_kind)
+                rows.append(row)
+                print(f"| {key} | {B} | {name} ({budget}) | {slots} | {efc} | {row['ms_per_step']:.3f} | "
+                      f"{row['steps_per_s'] / 1e6:.3f} M | {row['speedup_over_none']:.2f} |", flush=True)
+    if a.json:
+        with open(a.json, "w") as f:
+            json.dump(rows, f, indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
