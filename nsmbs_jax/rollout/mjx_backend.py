@@ -35,12 +35,15 @@ def mjx_model(scene) -> mujoco.MjModel:
     return awake(spec.compile())
 
 
-def capped_ends(scene) -> np.ndarray:
+def capped_ends(scene, d0=None) -> np.ndarray:
     """Indices, in MJX's capped contact list, of the last contact of each contact dimension whose
     candidates outnumber the budget (MJX lists the contacts by dimension, each capped group sorted
-    from the most penetrating: ``top_k``)."""
+    from the most penetrating: ``top_k``). ``d0``: an MJX Data of :func:`put_scene`'s model, if the
+    caller has one already (else one is made)."""
+    if d0 is None:
+        d0 = mjx.make_data(put_scene(scene))
     full = np.asarray(mjx.make_data(scene.model)._impl.contact.dim)
-    dims = np.asarray(mjx.make_data(mjx_model(scene))._impl.contact.dim)
+    dims = np.asarray(d0._impl.contact.dim)
     budget = scene.contact_budget
     return np.array([np.flatnonzero(dims == c)[-1] for c in np.unique(dims) if (full == c).sum() > budget],
                     dtype=np.int32)
@@ -71,8 +74,8 @@ def make_rollout(scene):
     geom_class = jnp.asarray(scene.geom_class)
     geom_part = jnp.asarray(scene.geom_part)
     obj, ee = scene.object_body, scene.ee_body
-    ends = jnp.asarray(capped_ends(scene))
     d0 = mjx.make_data(mx)
+    ends = jnp.asarray(capped_ends(scene, d0))
     d0 = d0.replace(qpos=jnp.asarray(scene.initial_qpos()), ctrl=jnp.asarray(scene.ctrl_open))
 
     def one_step(carry, u):

@@ -150,7 +150,8 @@ def make_batch_rollout(scene, nworld: int, contacts: int | None = None):
     ``nworld`` is fixed because MuJoCo Warp sizes its contact pool for all worlds of the call:
     ``contacts`` (default ``Scene.contact_budget``) a world.
     """
-    contacts = contacts or scene.contact_budget
+    if contacts is None:
+        contacts = scene.contact_budget
     from mujoco import mjx
     m, mx = put_scene(scene)
     real = ~not_an_overflow()
