@@ -182,7 +182,7 @@ print(min(r, key=lambda x: x['rollout_s'])['warp_unroll'] if r else 1)")
     ;;
   cputhreads)
     JAX_PLATFORMS=cpu timeout ${CT_TIMEOUT:-400} python3 benchmarks/native_threads.py kuka_iiwa14/cube --batch ${CBATCH:-64} \
-      --threads ${CTHREADS:-1 2 4 8} --repeats ${REPEATS:-5} ${CVARIANTS:+--variants $CVARIANTS} 2>&1 | grep -v -i warning | tee -a "$OUT/cputhreads.md"
+      --threads ${CTHREADS:-1 2 4 8} --repeats ${REPEATS:-5} ${CVARIANTS:+--variants $CVARIANTS} --json "$OUT/cputhreads.json" 2>&1 | grep -v -i warning | tee -a "$OUT/cputhreads.md"
     ;;
   mjxbudget)
     timeout ${MB_TIMEOUT:-500} python3 benchmarks/mjx_budget.py --scenes ${MSCENES:-kuka_iiwa14/cube} --batches ${MBATCHES:-4096 16384} \

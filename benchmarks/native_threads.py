@@ -23,16 +23,19 @@ Each row: median seconds, speed-up over the same variant on one thread, and the 
 ``plain`` at the same thread count (above 1 is faster than raw).
 
     python benchmarks/native_threads.py kuka_iiwa14/cube --batch 64 --threads 1 2 4 8 --repeats 5
-    python benchmarks/native_threads.py kuka_iiwa14/cube --variants plain plain-fresh evaluator
+    python benchmarks/native_threads.py kuka_iiwa14/cube --variants plain plain-fresh evaluator --json rows.json
+
+``--json`` writes the rows (with each variant's per-round times, the machine and mujoco's version).
 """
 import argparse
+import json
 import statistics
 
 import mujoco
 import numpy as np
 from mujoco import rollout as mj_rollout
 
-from nsmbs_jax.bench import alternating, pair_ratio, raw_fresh_rollout, raw_rollout
+from nsmbs_jax.bench import device_label, alternating, pair_ratio, raw_fresh_rollout, raw_rollout
 from nsmbs_jax.evaluate import make_evaluator
 
 VARIANTS = ("plain", "plain-reuse", "plain-fresh", "sensor", "sensor-reuse", "sensor-pool", "evaluator", "evaluation")
@@ -64,7 +67,7 @@ def timers(genomes, ctrl, threads, scene_key, variants=VARIANTS):
     return out
 
 
-def main():
+def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("scene")
     p.add_argument("--batch", type=int, default=64)
@@ -72,7 +75,8 @@ def main():
     p.add_argument("--repeats", type=int, default=5)
     p.add_argument("--variants", nargs="+", choices=VARIANTS, default=list(VARIANTS),
                    help="which to time (plain always, the ratios' reference)")
-    a = p.parse_args()
+    p.add_argument("--json", help="write the rows to this file")
+    a = p.parse_args(argv)
     ev = make_evaluator(*a.scene.split("/"), "native", threads=1)
     g = np.random.default_rng(0).uniform(-1, 1, (a.batch, ev.genome_size))
     ctrl = np.ascontiguousarray(np.asarray(ev.controls(g)[0]), dtype=np.float64)
@@ -87,11 +91,20 @@ def main():
     times = dict(zip(flat, alternating([fns[th][name] for th, name in flat], a.repeats)))
     one = a.threads[0]
     print(f"| variant | threads | s | speed-up over {one} thread(s) | ratio to plain |\n|---|---|---|---|---|")
+    rows = []
     for th, name in flat:
         t = times[th, name]
-        print(f"| {name} | {th} | {statistics.median(t):.3f} | {pair_ratio(times[one, name], t):.2f} | "
-              f"{pair_ratio(times[th, 'plain'], t):.3f} |", flush=True)
+        rows.append(dict(scene=a.scene, batch=a.batch, steps=int(ctrl.shape[1]), variant=name, threads=th,
+                         median_s=statistics.median(t), speedup_over_first_threads=pair_ratio(times[one, name], t),
+                         ratio_to_plain=pair_ratio(times[th, "plain"], t), round_s=list(t), device=device_label(),
+                         mujoco=mujoco.__version__))
+        print(f"| {name} | {th} | {rows[-1]['median_s']:.3f} | {rows[-1]['speedup_over_first_threads']:.2f} | "
+              f"{rows[-1]['ratio_to_plain']:.3f} |", flush=True)
+    if a.json:
+        with open(a.json, "w") as f:
+            json.dump(rows, f, indent=1)
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

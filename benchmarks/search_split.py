@@ -45,7 +45,7 @@ def main(argv=None):
     import jax
     import jax.numpy as jnp
 
-    from nsmbs_jax.bench import _device, _warp_graphs, alternating
+    from nsmbs_jax.bench import device_label, _warp_graphs, alternating
     from nsmbs_jax.evaluate import make_evaluator
     from nsmbs_jax.search import SearchConfig, make_search
 
@@ -99,7 +99,7 @@ def main(argv=None):
         return med[a] - sum(med[b] for b in bs) if all(k in med for k in (a, *bs)) else None
     N = int(ctrl.shape[1])
     row = {"scene": a.scene, "backend": a.backend, "seeds": a.seeds, "children": B, "steps": N,
-           "device": _device(), **{f"{k}_s": v for k, v in med.items()},
+           "device": device_label(), **{f"{k}_s": v for k, v in med.items()},
            "chunk": ev.chunk,
            "ms_per_step_rollout": 1e3 * med["rollout"] / N if "rollout" in med else None,
            "pure_minus_parts_s": diff("pure", "controls", "rollout", "outcome"),

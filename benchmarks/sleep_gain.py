@@ -36,7 +36,7 @@ def main(argv=None):
     import nsmbs_jax  # noqa: F401
     from helpers import FIXTURES
 
-    from nsmbs_jax.bench import _device, alternating, pair_ratio
+    from nsmbs_jax.bench import device_label, alternating, pair_ratio
     from nsmbs_jax.evaluate import make_evaluator
     from nsmbs_jax.scenes import SceneOptions
     rows = []
@@ -46,7 +46,7 @@ def main(argv=None):
         off = make_evaluator(r, o, "native", threads=a.threads, options=SceneOptions(sleep=False))
         rng = np.random.default_rng(0)
         uniform = rng.uniform(-1, 1, (a.batch, on.genome_size))
-        row = {"scene": key, "batch": a.batch, "threads": a.threads, "device": _device()}
+        row = {"scene": key, "batch": a.batch, "threads": a.threads, "device": device_label()}
         sets = {"uniform": uniform}
         if key in FIXTURES:
             good = np.asarray(FIXTURES[key]["good"])

@@ -29,7 +29,8 @@ import time
 import numpy as np
 
 
-def _device():
+def device_label():
+    """The machine a row was measured on: JAX's first device, the CPU count and the processor."""
     import jax
     d = jax.devices()[0]
     return f"{d.platform}:{getattr(d, 'device_kind', '')}".strip(":") + f" ({os.cpu_count()} cpus, {platform.processor() or platform.machine()})"
@@ -121,7 +122,7 @@ def bench_native(scene_key, batch, threads, repeats, steps=None, sleep=True):
                                     lambda: ev._native.run(ctrl) if steps else ev(g),
                                     raw_fresh_rollout(ev.scene.model, init, ctrl, threads)], repeats)
     t_o, t_r, t_f = (statistics.median(t) for t in (ours, raw, fresh))
-    return {"scene": scene_key, "backend": "native", "batch": batch, "threads": threads, "device": _device(),
+    return {"scene": scene_key, "backend": "native", "batch": batch, "threads": threads, "device": device_label(),
             "sleep": sleep, "steps": N, "evals_per_s": batch / t_o, "steps_per_s": batch * N / t_o, "raw_steps_per_s": batch * N / t_r,
             "ratio_to_raw": pair_ratio(raw, ours), "ratio_to_raw_quartiles": pair_quartiles(raw, ours),
             "ratio_to_raw_best": min(raw) / min(ours), "raw_fresh_steps_per_s": batch * N / t_f,
@@ -172,7 +173,7 @@ def bench_mjx(scene_key, batch, repeats, iterations=None, ls_iterations=None, ti
     raw = ratio = None
     if len(times) > 1:
         raw, ratio = batch * N / statistics.median(times[1]), pair_ratio(times[1], times[0])
-    row = {"scene": scene_key, "backend": backend, "batch": batch, "threads": None, "device": _device(), "steps": N,
+    row = {"scene": scene_key, "backend": backend, "batch": batch, "threads": None, "device": device_label(), "steps": N,
            "solver": f"{opts.iterations}/{opts.ls_iterations}", "timestep": opts.timestep, "evals_per_s": batch / tm, "steps_per_s": batch * N / tm,
            "raw_steps_per_s": raw, "ratio_to_raw": ratio, "compile_s": comp - tm}
     return row | _warp_graphs(backend)
@@ -213,7 +214,7 @@ def bench_search(scene_key, backend, generations, seeds, threads=None, iteration
     jax.block_until_ready(st3)
     overhead = (time.perf_counter() - t) / reps
     per_gen = wall / generations
-    row = {"scene": scene_key, "backend": backend, "seeds": seeds, "generations": generations, "device": _device(),
+    row = {"scene": scene_key, "backend": backend, "seeds": seeds, "generations": generations, "device": device_label(),
            "solver": f"{opts.iterations}/{opts.ls_iterations}", "timestep": opts.timestep,
            **({"sleep": sleep} if backend == "native" else {}), "wall_s": wall, "per_generation_s": per_gen, "search_overhead_s": overhead,
            "search_overhead_share": overhead / per_gen, "projected_1000_s": per_gen * 1000, "startup_s": t_first,

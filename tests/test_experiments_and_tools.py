@@ -78,6 +78,20 @@ def test_sleep_gain_runs_tiny(tmp_path):
     assert 0 <= row["near_flips"] <= 3 and row["near_touched"] <= 3
 
 
+def test_native_threads_runs_tiny(tmp_path):
+    """The thread-scaling benchmark at a tiny size: a row per variant and thread count, raw the reference."""
+    sys.path.insert(0, os.path.join(ROOT, "benchmarks"))
+    from native_threads import main
+    js = tmp_path / "t.json"
+    assert main(["kuka_iiwa14/sphere", "--batch", "2", "--threads", "1", "2", "--repeats", "1",
+                 "--variants", "plain-fresh", "evaluation", "--json", str(js)]) == 0
+    rows = {(r["variant"], r["threads"]): r for r in json.load(open(js))}
+    assert set(rows) == {(v, t) for v in ("plain", "plain-fresh", "evaluation") for t in (1, 2)}
+    assert all(r["ratio_to_plain"] == 1.0 for (v, _), r in rows.items() if v == "plain")
+    assert all(r["speedup_over_first_threads"] == 1.0 for (_, t), r in rows.items() if t == 1)
+    assert all(r["median_s"] > 0 and len(r["round_s"]) == 1 and r["steps"] > 0 for r in rows.values())
+
+
 @pytest.mark.timeout(600)
 def test_mjx_budget_runs_tiny(tmp_path):
     """The MJX contact-budget benchmark at a tiny size: both variants timed, the budget's world smaller."""
