@@ -11,7 +11,6 @@ and the speed-up of the budget over no budget (median of per-round ratios).
 """
 import argparse
 import dataclasses
-import json
 import statistics
 import time
 
@@ -20,7 +19,7 @@ import jax.numpy as jnp
 import numpy as np
 from mujoco import mjx
 
-from nsmbs_jax.bench import alternating, pair_ratio
+from nsmbs_jax.bench import alternating, device_label, pair_ratio, write_rows
 from nsmbs_jax.evaluate import make_evaluator
 from nsmbs_jax.rollout import mjx_backend
 
@@ -40,8 +39,8 @@ def main(argv=None):
     p.add_argument("--repeats", type=int, default=3)
     p.add_argument("--json")
     a = p.parse_args(argv)
-    rows = []
-    print(f"device {jax.devices()[0].device_kind}\n| scene | batch | budget | slots | rows | ms a step | steps/s | "
+    rows, device = [], device_label()
+    print(f"device {device}\n| scene | batch | budget | slots | rows | ms a step | steps/s | "
           "speed-up over none |\n|---|---|---|---|---|---|---|---|", flush=True)
     for key in a.scenes:
         ev = make_evaluator(*key.split("/"), "native", threads=1)
@@ -65,13 +64,12 @@ def main(argv=None):
                 row = dict(scene=key, batch=B, variant=name, contact_budget=budget, contact_slots=slots, constraint_rows=efc,
                            steps=a.steps, ms_per_step=1e3 * s / a.steps, steps_per_s=B * a.steps / s,
                            speedup_over_none=pair_ratio(times["none"], times[name]), compile_s=compile_s,
-                           device=jax.devices()[0].device_kind)
+                           device=device)
                 rows.append(row)
                 print(f"| {key} | {B} | {name} ({budget}) | {slots} | {efc} | {row['ms_per_step']:.3f} | "
                       f"{row['steps_per_s'] / 1e6:.3f} M | {row['speedup_over_none']:.2f} |", flush=True)
     if a.json:
-        with open(a.json, "w") as f:
-            json.dump(rows, f, indent=1)
+        write_rows(a.json, rows)
     return 0
 
 

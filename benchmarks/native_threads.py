@@ -28,14 +28,13 @@ Each row: median seconds, speed-up over the same variant on one thread, and the 
 ``--json`` writes the rows (with each variant's per-round times, the machine and mujoco's version).
 """
 import argparse
-import json
 import statistics
 
 import mujoco
 import numpy as np
 from mujoco import rollout as mj_rollout
 
-from nsmbs_jax.bench import device_label, alternating, pair_ratio, raw_fresh_rollout, raw_rollout
+from nsmbs_jax.bench import alternating, device_label, pair_ratio, raw_fresh_rollout, raw_rollout, write_rows
 from nsmbs_jax.evaluate import make_evaluator
 
 VARIANTS = ("plain", "plain-reuse", "plain-fresh", "sensor", "sensor-reuse", "sensor-pool", "evaluator", "evaluation")
@@ -101,8 +100,7 @@ def main(argv=None):
         print(f"| {name} | {th} | {rows[-1]['median_s']:.3f} | {rows[-1]['speedup_over_first_threads']:.2f} | "
               f"{rows[-1]['ratio_to_plain']:.3f} |", flush=True)
     if a.json:
-        with open(a.json, "w") as f:
-            json.dump(rows, f, indent=1)
+        write_rows(a.json, rows)
     return 0
 
 

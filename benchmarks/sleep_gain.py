@@ -36,7 +36,7 @@ def main(argv=None):
     import nsmbs_jax  # noqa: F401
     from helpers import FIXTURES
 
-    from nsmbs_jax.bench import device_label, alternating, pair_ratio
+    from nsmbs_jax.bench import device_label, alternating, pair_ratio, write_rows
     from nsmbs_jax.evaluate import make_evaluator
     from nsmbs_jax.scenes import SceneOptions
     rows = []
@@ -67,8 +67,7 @@ def main(argv=None):
         rows.append(row)
         print(json.dumps(row), flush=True)
         if a.json:
-            with open(a.json, "w") as fh:
-                json.dump(rows, fh, indent=1)
+            write_rows(a.json, rows)
     print("\n| scene | uniform: evals/s awake -> asleep (gain) | near grasp: gain | near grasp: touched, successes awake / asleep, flips |")
     print("|---|---|---|---|")
     for w in rows:

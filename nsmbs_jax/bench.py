@@ -36,6 +36,19 @@ def device_label():
     return f"{d.platform}:{getattr(d, 'device_kind', '')}".strip(":") + f" ({os.cpu_count()} cpus, {platform.processor() or platform.machine()})"
 
 
+def write_rows(path, rows):
+    """Write benchmark ``rows`` (a list of dicts) to ``path`` as indented JSON. The file is written
+    beside ``path`` and moved into place, so a run cut short mid-write leaves the last whole file."""
+    tmp = f"{path}.tmp"
+    try:
+        with open(tmp, "w") as fh:
+            json.dump(rows, fh, indent=1)
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+
+
 def alternating(timers, repeats):
     """Seconds of each callable in ``timers``, ``repeats`` times each, the order reversed every other
     round (a b, b a, ...) so that a drift of the host's speed falls on all of them alike."""
@@ -284,8 +297,7 @@ def main(argv=None):
         rows.append(row)
         print(json.dumps(row), flush=True)
         if a.json:
-            with open(a.json, "w") as fh:
-                json.dump(rows, fh, indent=1)
+            write_rows(a.json, rows)
     for sc in a.scenes:
         for be in a.backends:
             for b in a.batches:

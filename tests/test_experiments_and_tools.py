@@ -68,6 +68,19 @@ def test_raw_fresh_keeps_episodes_apart():
     assert not np.array_equal(raw_rollout(m, inits, ctrl, 1)()[0][1], want[1])
 
 
+def test_write_rows_keeps_the_last_whole_file(tmp_path):
+    """Rows are rewritten after each measurement; a row that cannot be written leaves the file as it was."""
+    from nsmbs_jax.bench import write_rows
+    js = tmp_path / "rows.json"
+    write_rows(js, [{"a": 1}])
+    write_rows(js, [{"a": 1}, {"a": 2.5}])
+    assert json.load(open(js)) == [{"a": 1}, {"a": 2.5}]
+    with pytest.raises(TypeError):
+        write_rows(js, [{"a": 1}, {"a": object()}])
+    assert json.load(open(js)) == [{"a": 1}, {"a": 2.5}]
+    assert os.listdir(tmp_path) == ["rows.json"]
+
+
 def test_sleep_gain_runs_tiny(tmp_path):
     sys.path.insert(0, os.path.join(ROOT, "benchmarks"))
     from sleep_gain import main
