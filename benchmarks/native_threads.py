@@ -90,15 +90,16 @@ def main(argv=None):
     times = dict(zip(flat, alternating([fns[th][name] for th, name in flat], a.repeats)))
     one = a.threads[0]
     print(f"| variant | threads | s | speed-up over {one} thread(s) | ratio to plain |\n|---|---|---|---|---|")
-    rows = []
+    rows, device = [], device_label()
     for th, name in flat:
         t = times[th, name]
-        rows.append(dict(scene=a.scene, batch=a.batch, steps=int(ctrl.shape[1]), variant=name, threads=th,
-                         median_s=statistics.median(t), speedup_over_first_threads=pair_ratio(times[one, name], t),
-                         ratio_to_plain=pair_ratio(times[th, "plain"], t), round_s=list(t), device=device_label(),
-                         mujoco=mujoco.__version__))
-        print(f"| {name} | {th} | {rows[-1]['median_s']:.3f} | {rows[-1]['speedup_over_first_threads']:.2f} | "
-              f"{rows[-1]['ratio_to_plain']:.3f} |", flush=True)
+        row = dict(scene=a.scene, batch=a.batch, steps=int(ctrl.shape[1]), variant=name, threads=th,
+                   median_s=statistics.median(t), speedup_over_first_threads=pair_ratio(times[one, name], t),
+                   ratio_to_plain=pair_ratio(times[th, "plain"], t), round_s=list(t), device=device,
+                   mujoco=mujoco.__version__)
+        rows.append(row)
+        print(f"| {name} | {th} | {row['median_s']:.3f} | {row['speedup_over_first_threads']:.2f} | "
+              f"{row['ratio_to_plain']:.3f} |", flush=True)
     if a.json:
         write_rows(a.json, rows)
     return 0

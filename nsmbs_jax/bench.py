@@ -28,6 +28,8 @@ import time
 
 import numpy as np
 
+from .jsonfile import write_json
+
 
 def device_label():
     """The machine a row was measured on: JAX's first device, the CPU count and the processor."""
@@ -37,16 +39,9 @@ def device_label():
 
 
 def write_rows(path, rows):
-    """Write benchmark ``rows`` (a list of dicts) to ``path`` as indented JSON. The file is written
-    beside ``path`` and moved into place, so a run cut short mid-write leaves the last whole file."""
-    tmp = f"{path}.tmp"
-    try:
-        with open(tmp, "w") as fh:
-            json.dump(rows, fh, indent=1)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
+    """Write benchmark ``rows`` (a list of dicts) to ``path`` as indented JSON, whole or not at all
+    (:func:`nsmbs_jax.jsonfile.write_json`)."""
+    write_json(path, rows)
 
 
 def alternating(timers, repeats):

@@ -7,6 +7,7 @@ import os
 import numpy as np
 
 from .errors import InputError
+from .jsonfile import write_json
 
 
 def _cmd_evaluate(args):
@@ -30,10 +31,7 @@ def _cmd_evaluate(args):
               f"eligible={el:11s} t_touch={d['t_touch'][i]} t_grasp={d['t_grasp'][i]} energy={d['energy'][i]:.1f}")
     if args.json:
         d.update(robot=args.robot, object=args.object, backend=ev.backend, styles=list(STYLES), component_names=list(COMPONENTS))
-        tmp = args.json + ".tmp"
-        with open(tmp, "w") as fh:
-            json.dump(d, fh)
-        os.replace(tmp, args.json)
+        write_json(args.json, d, indent=None)
 
 
 def _run_config(args):

@@ -22,6 +22,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from ..errors import InputError
+from ..jsonfile import write_json
 from ..scenes import get_robot
 from . import checkpoint, repertoire
 from ..search.hyper import Hyper
@@ -51,13 +52,6 @@ def _versions():
 def _device_kind():
     """The first JAX device's kind (e.g. ``NVIDIA H100 80GB HBM3``, ``cpu``)."""
     return getattr(jax.devices()[0], "device_kind", None)
-
-
-def _atomic_json(path, obj):
-    tmp = path + ".tmp"
-    with open(tmp, "w") as fh:
-        json.dump(obj, fh, indent=1)
-    os.replace(tmp, path)
 
 
 class _Host:
@@ -229,7 +223,7 @@ def run(config: RunConfig, out_dir: str, *, resume: bool = False, overwrite: boo
         meta = config.to_dict()
         meta["backend"] = backend
         meta["versions"] = _versions()
-        _atomic_json(cfg_path, meta)
+        write_json(cfg_path, meta)
         why = get_robot(config.robot).cannot_grasp.get(config.object)
         if why:
             print(f"nsmbs: note: {config.robot} is declared unable to grasp the {config.object} ({why}); "
@@ -277,7 +271,7 @@ def run(config: RunConfig, out_dir: str, *, resume: bool = False, overwrite: boo
     _append_timing(os.path.join(out_dir, "timing.jsonl"), backend, R, start_gen, gen, t_call, t0, chunk_s,
                    int(host.evaluations.sum()) - e0)
     summary = _summary(config, backend, seeds, variant, host, is_mug, gen)
-    _atomic_json(os.path.join(out_dir, "summary.json"), summary)
+    write_json(os.path.join(out_dir, "summary.json"), summary)
     return summary
 
 
