@@ -34,6 +34,7 @@
 #             (benchmarks/native_threads.py): plain vs sensor model, fresh vs reused outputs, thread pool,
 #             per-episode raw; $CVARIANTS picks some of them
 #       mjxbudget MJX-JAX's rollout with the robot's contact budget against none (benchmarks/mjx_budget.py),
+#             at each solver pair in $MSOLVERS (default 20 10 6 6),
 #             alternating in one process, at $MBATCHES (default 4096 16384), episodes cut to $STEPS (200)
 #       setup only the installs (and keeping .wpa's part for the next call)
 # Each part has its own timeout (env *_TIMEOUT) so that a call ends inside the device's 600 s.
@@ -186,7 +187,8 @@ print(min(r, key=lambda x: x['rollout_s'])['warp_unroll'] if r else 1)")
     ;;
   mjxbudget)
     timeout ${MB_TIMEOUT:-500} python3 benchmarks/mjx_budget.py --scenes ${MSCENES:-kuka_iiwa14/cube} --batches ${MBATCHES:-4096 16384} \
-      --steps ${STEPS:-200} --repeats ${REPEATS:-3} --json "$OUT/mjx_budget.json" 2>&1 | quiet 12
+      $(solver_args "${MSOLVERS:-20 10 6 6}") \
+      --steps ${STEPS:-200} --repeats ${REPEATS:-3} --json "$OUT/mjx_budget.json" 2>&1 | quiet 14
     ;;
   setup)
     ;;

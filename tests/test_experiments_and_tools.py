@@ -107,13 +107,15 @@ def test_native_threads_runs_tiny(tmp_path):
 
 @pytest.mark.timeout(600)
 def test_mjx_budget_runs_tiny(tmp_path):
-    """The MJX contact-budget benchmark at a tiny size: both variants timed, the budget's world smaller."""
+    """The MJX contact-budget benchmark at a tiny size: both variants timed at the solver caps asked for,
+    the budget's world smaller."""
     sys.path.insert(0, os.path.join(ROOT, "benchmarks"))
     from mjx_budget import main
     js = tmp_path / "b.json"
-    assert main(["--scenes", "kuka_iiwa14/sphere", "--batches", "2", "--steps", "3", "--repeats", "1", "--json", str(js)]) == 0
+    assert main(["--scenes", "kuka_iiwa14/sphere", "--batches", "2", "--steps", "3", "--repeats", "1", "--solver", "6", "6",
+                 "--json", str(js)]) == 0
     rows = {r["variant"]: r for r in json.load(open(js))}
-    assert set(rows) == {"budget", "none"}
+    assert set(rows) == {"budget", "none"} and {r["solver"] for r in rows.values()} == {"6/6"}
     assert rows["budget"]["contact_slots"] < rows["none"]["contact_slots"]
     assert rows["budget"]["constraint_rows"] < rows["none"]["constraint_rows"]
     assert rows["none"]["speedup_over_none"] == 1.0 and rows["budget"]["steps_per_s"] > 0
