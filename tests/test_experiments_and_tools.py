@@ -105,6 +105,19 @@ def test_native_threads_runs_tiny(tmp_path):
     assert all(r["median_s"] > 0 and len(r["round_s"]) == 1 and r["steps"] > 0 for r in rows.values())
 
 
+def test_sensor_split_runs_tiny(tmp_path):
+    """The sensor-cost benchmark at a tiny size on the mug: all ten lean sensors, none, and each of the
+    four groups dropped in turn, no sensors the reference."""
+    sys.path.insert(0, os.path.join(ROOT, "benchmarks"))
+    from sensor_split import main
+    js = tmp_path / "s.json"
+    assert main(["kuka_iiwa14/mug", "--batch", "2", "--steps", "3", "--repeats", "1", "--json", str(js)]) == 0
+    rows = {r["variant"]: r for r in json.load(open(js))}
+    assert {k: r["sensors"] for k, r in rows.items()} == {
+        "all": 10, "none": 0, "all but frame": 8, "all but hand-object": 6, "all but support": 7, "all but self": 9}
+    assert rows["none"]["none_over_variant"] == 1.0 and all(r["steps"] == 3 and len(r["round_s"]) == 1 for r in rows.values())
+
+
 @pytest.mark.timeout(600)
 def test_mjx_budget_runs_tiny(tmp_path):
     """The MJX contact-budget benchmark at a tiny size: both variants timed at the solver caps asked for,

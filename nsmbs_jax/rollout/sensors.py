@@ -41,6 +41,11 @@ def sensor_model(scene, lean: bool = False, listed: bool = False) -> mujoco.MjMo
 
     ``listed``: every contact pair listed and MuJoCo's broadphase off
     (:func:`~nsmbs_jax.scenes.compose.list_contact_pairs`; the same contacts in the same order)."""
+    return model_with_sensors(scene, sensor_elements(scene, lean), listed)
+
+
+def sensor_elements(scene, lean: bool = False) -> tuple[str, ...]:
+    """The MJCF ``<sensor>`` children of :func:`sensor_model`, in ``sensordata`` order."""
     m = scene.model
     body = lambda i: m.body(i).name
     hand, obj, robot, ee = body(scene.hand_root_body), body(scene.object_body), body(scene.robot_root_body), body(scene.ee_body)
@@ -58,11 +63,18 @@ def sensor_model(scene, lean: bool = False, listed: bool = False) -> mujoco.MjMo
         s += [f'<framepos objtype="xbody" objname="{obj}"/>']
         s += [f'<actuatorfrc actuator="{m.actuator(i).name}"/>' for i in range(m.nu)]
         s += ['<clock/>']
+    return tuple(s)
+
+
+def model_with_sensors(scene, elements, listed: bool = False) -> mujoco.MjModel:
+    """The scene's model with the MJCF sensor ``elements`` appended (none: the scene's model rebuilt),
+    and with every contact pair listed where ``listed`` (see :func:`sensor_model`)."""
     xml = scene.spec.to_xml()
-    xml = re.sub(r"</mujoco>\s*$", "<sensor>" + "".join(s) + "</sensor></mujoco>", xml)
+    if elements:
+        xml = re.sub(r"</mujoco>\s*$", "<sensor>" + "".join(elements) + "</sensor></mujoco>", xml)
     spec = mujoco.MjSpec.from_string(xml)
     if listed:
-        list_contact_pairs(spec, m)
+        list_contact_pairs(spec, scene.model)
     return spec.compile()
 
 
