@@ -11,6 +11,7 @@ ratios), so 1.0 is no cost and 0.9 is 10 % slower than no sensors at all.
     python benchmarks/sensor_split.py kuka_iiwa14/mug kuka_iiwa14/cube [--batch 32] [--repeats 6] [--json out.json]
 """
 import argparse
+import re
 
 import numpy as np
 
@@ -25,10 +26,8 @@ def group_of(element: str) -> str:
         return "frame"
     if 'geom2="table"' in element or 'geom2="floor"' in element:
         return "support"
-    attrs = dict(kv.split("=", 1) for kv in element.strip("</>").split()[1:] if "=" in kv)
-    if attrs.get("subtree1") == attrs.get("subtree2"):
-        return "self"
-    return "hand-object"
+    subtrees = re.findall(r'subtree[12]="([^"]*)"', element)
+    return "self" if len(subtrees) == 2 and subtrees[0] == subtrees[1] else "hand-object"
 
 
 def variants(scene, listed):
