@@ -118,6 +118,24 @@ def test_sensor_split_runs_tiny(tmp_path):
     assert rows["none"]["none_over_variant"] == 1.0 and all(r["steps"] == 3 and len(r["round_s"]) == 1 for r in rows.values())
 
 
+def test_solver_fidelity_neighbours(tmp_path):
+    """The fidelity benchmark with neighbours of the good grasp: the reference itself as the variant
+    keeps every outcome and moves nothing, and a 2/4 solver (which loses this grasp) is reported as
+    differing, with the counts in its row adding up."""
+    sys.path.insert(0, os.path.join(ROOT, "benchmarks"))
+    from solver_fidelity import main
+    js = tmp_path / "f.json"
+    assert main(["--variant", "20/10", "--variant", "2/4", "--fixtures", "kuka_iiwa14/cube", "--neighbours", "3",
+                 "--sigma", "0.01", "--json", str(js)]) == 0
+    ref, cheap = json.load(open(js))
+    assert ref["same"] and ref["good_kept"] and ref["b1_shift_mm"] == 0 and ref["b1_median_shift_mm"] == 0
+    assert ref["neighbours"] == ref["neighbours_same"] == 3 and ref["reference_successes"] == ref["variant_successes"]
+    assert not cheap["same"] and not cheap["good_kept"] and cheap["b1_shift_mm"] > 10
+    assert cheap["neighbours_same"] <= 3 and cheap["reference_successes"] == ref["reference_successes"]
+    with pytest.raises(SystemExit):
+        main(["--variant", "6/6", "--fixtures", "kuka_iiwa14/teapot"])
+
+
 @pytest.mark.timeout(600)
 def test_mjx_budget_runs_tiny(tmp_path):
     """The MJX contact-budget benchmark at a tiny size: both variants timed at the solver caps asked for,
