@@ -10,6 +10,8 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from helpers import FIXTURES, evaluator, fixture_genomes
 
@@ -118,9 +120,9 @@ def test_solver_iteration_cap_is_not_an_overflow(monkeypatch):
     finite. The raw bits are checked to be set, so the test cannot pass vacuously."""
     from mujoco import mjx
 
-    from nsmbs_jax.scenes import SceneOptions, build_scene
+    from nsmbs_jax.scenes import SceneOptions, awake, build_scene
     scene = build_scene("kuka_iiwa14", "cube", SceneOptions(iterations=1, ls_iterations=1))
-    m = sensors.sensor_model(scene)
+    m = awake(sensors.sensor_model(scene))  # as put_scene runs it
     m.opt.tolerance = 0.0
     mx = warp_backend.put_model(m)
     monkeypatch.setattr(warp_backend, "put_scene", lambda s: (m, mx))
@@ -195,3 +197,44 @@ def test_a_script_that_drops_a_result_exits():
     except subprocess.TimeoutExpired:
         pytest.fail("the script did not exit within 400 s after its evaluation")
     assert r.returncode == 0, r.stderr[-2000:]
+
+
+class _Impl:
+    """Stand-in for MJX's warp model fields: the two masks and ``replace``."""
+    def __init__(self, **kw):
+        self.__dict__.update(kw)
+
+    def replace(self, **kw):
+        return _Impl(**{**self.__dict__, **kw})
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.sets(st.integers(0, 49)), st.sets(st.integers(0, 49)), st.booleans())
+def test_sensor_type_masks_fit_int32_or_say_why(plain, maybe, sleeping):
+    """The masks come back within 31 bits with every low bit kept, and a dropped high bit is only ever
+    one a step does not read (else a one-line InputError names it); a model whose masks fit, or an MJX
+    without them, is unchanged."""
+    from nsmbs_jax.errors import InputError
+    p, q = sum(1 << b for b in plain), sum(1 << b for b in maybe)
+    read_dropped = {b for b in plain if b >= 31 and b in warp_backend.PLAIN_TYPE_BITS_READ} | \
+        ({b for b in maybe if b >= 31} if sleeping else set())
+    impl = _Impl(sensor_plain_types=p, sensor_maybe_plain_types=q)
+    if read_dropped:
+        with pytest.raises(InputError, match="cannot pass sensor types"):
+            warp_backend.fit_sensor_type_masks(impl, sleeping=sleeping)
+        return
+    out = warp_backend.fit_sensor_type_masks(impl, sleeping=sleeping)
+    assert out.sensor_plain_types == p % (1 << 31) and out.sensor_maybe_plain_types == q % (1 << 31)
+    assert out.sensor_plain_types < 2 ** 31 and out.sensor_maybe_plain_types < 2 ** 31
+    bare = object()
+    assert warp_backend.fit_sensor_type_masks(bare, sleeping=sleeping) is bare
+
+
+def test_scene_sensor_masks_fit_the_ffi():
+    """Kuka + cube's record has a contact sensor (mjSENS_CONTACT, 42): its warp model's masks fit int32,
+    where mujoco-mjx 4.2 would otherwise fail the step's FFI call."""
+    from nsmbs_jax.scenes import build_scene
+    _, mx = warp_backend.put_scene(build_scene("kuka_iiwa14", "cube"))
+    for n in ("sensor_plain_types", "sensor_maybe_plain_types"):
+        if hasattr(mx._impl, n):
+            assert 0 <= int(getattr(mx._impl, n)) < 2 ** 31

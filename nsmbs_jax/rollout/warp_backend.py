@@ -119,13 +119,50 @@ def put_model(m):
     """MJX Warp model of an ``MjModel``, with MuJoCo Warp's in-kernel overflow prints off (unless
     ``NSMBS_WARP_VERBOSE``): a printf per world and step ("linesearch iterations limit reached")
     floods the log and costs GPU time, while the overflow bits themselves are still set and read.
-    The graph mode is :func:`graph_mode`'s."""
+    The graph mode is :func:`graph_mode`'s, and the sensor-type masks are cut to what MJX's FFI
+    call can take (:func:`fit_sensor_type_masks`)."""
     from mujoco import mjx
     with jax.ensure_compile_time_eval():
         mx = mjx.put_model(m, impl="warp", graph_mode=graph_mode())
     if not os.environ.get("NSMBS_WARP_VERBOSE"):
         mx = mx.replace(opt=mx.opt.replace(_impl=mx.opt._impl.replace(warn_overflow=0)))
-    return mx
+    import mujoco
+    sleeping = bool(m.opt.enableflags & mujoco.mjtEnableBit.mjENBL_SLEEP)
+    return mx.replace(_impl=fit_sensor_type_masks(mx._impl, sleeping=sleeping))
+
+
+#: sensor types (``mjtSensor`` values) whose bit in MuJoCo Warp's ``sensor_plain_types`` mask a step
+#: reads with sleeping off: energies, subtree velocities and the RNE post-constraint group (mujoco-mjx 4.2)
+PLAIN_TYPE_BITS_READ = (1, 4, 5, 33, 34, 36, 37, 43, 44)
+
+
+def fit_sensor_type_masks(impl, *, sleeping: bool):
+    """MuJoCo Warp's model with its two sensor-type bitmasks cut to the 31 bits that fit its FFI call.
+
+    mujoco-mjx 4.2 keeps ``sensor_plain_types`` and ``sensor_maybe_plain_types`` (one bit per
+    ``mjtSensor`` value present) as Python ints and hands them to XLA's FFI as int32 scalars, so a
+    scene with a contact sensor (``mjSENS_CONTACT`` is 42) fails with "Python int ... too large to
+    convert to int32". A step reads only the bits in :data:`PLAIN_TYPE_BITS_READ` of the first mask
+    and, with sleeping on, the second mask: dropping the high bits changes nothing when none of the
+    dropped ones is read, which is checked here (a one-line error otherwise). Masks that fit, or
+    an MJX without these fields (3.x), pass through unchanged.
+    """
+    from ..errors import InputError
+    names = ("sensor_plain_types", "sensor_maybe_plain_types")
+    if not all(hasattr(impl, n) for n in names):
+        return impl
+    low = (1 << 31) - 1
+    read = {"sensor_plain_types": sum(1 << b for b in PLAIN_TYPE_BITS_READ),
+            "sensor_maybe_plain_types": ~0 if sleeping else 0}
+    fitted = {}
+    for n in names:
+        v = int(getattr(impl, n))
+        if v & ~low & read[n]:
+            bits = [b for b in range(64) if (v & ~low & read[n]) >> b & 1]
+            raise InputError(f"MuJoCo Warp (this mujoco-mjx) cannot pass sensor types {bits} of {n} to its kernels; "
+                             "drop those sensors or turn sleeping off")
+        fitted[n] = v & low
+    return impl.replace(**fitted)
 
 
 @functools.lru_cache(maxsize=16)
