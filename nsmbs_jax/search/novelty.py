@@ -7,6 +7,19 @@ import jax.numpy as jnp
 from ..outcome import COMPONENT_SLICES
 
 
+def squared_distances(x, y):
+    """``[X, Y]`` squared Euclidean distances between the rows of ``x [X, D]`` and ``y [Y, D]``.
+
+    A sum of ``D`` broadcast ``[X, Y]`` terms, one per coordinate: the same arithmetic as
+    ``((x[:, None] - y[None]) ** 2).sum(-1)``, which XLA's CPU backend runs as a reduction over a
+    minor axis of 3 or 4 and about 30x slower (15 ms against 0.5 ms for 150 x 10,150 x 3 here).
+    """
+    d2 = (x[:, 0, None] - y[None, :, 0]) ** 2
+    for j in range(1, x.shape[1]):
+        d2 = d2 + (x[:, j, None] - y[None, :, j]) ** 2
+    return d2
+
+
 def knn_novelty(query, query_ok, ref, ref_ok, self_index, k, k_max: int | None = None):
     """Mean Euclidean distance of each query to its ``k`` nearest eligible references.
 
@@ -20,12 +33,12 @@ def knn_novelty(query, query_ok, ref, ref_ok, self_index, k, k_max: int | None =
     Returns:
       [Q] novelty; ``inf`` for an eligible query with no eligible neighbour, ``-inf`` when ineligible.
     """
-    d2 = jnp.sum((query[:, None, :] - ref[None, :, :]) ** 2, axis=-1)
-    dist = jnp.sqrt(jnp.maximum(d2, 0.0))
     bad = ~ref_ok[None, :] | (jnp.arange(ref.shape[0])[None, :] == self_index[:, None])
-    dist = jnp.where(bad, jnp.inf, dist)
+    d2 = jnp.where(bad, jnp.inf, squared_distances(query, ref))
     kk = min(k if k_max is None else k_max, ref.shape[0])
-    nearest = -jax.lax.top_k(-dist, kk)[0]  # [Q, kk] ascending
+    # the k smallest squared distances, then their roots: the same values as the k smallest distances
+    # (the root is monotone), with kk roots a query instead of one per reference
+    nearest = jnp.sqrt(-jax.lax.top_k(-d2, kk)[0])  # [Q, kk] ascending
     finite = jnp.isfinite(nearest) & (jnp.arange(kk)[None, :] < k)
     n = finite.sum(axis=1)
     mean = jnp.where(n > 0, jnp.where(finite, nearest, 0.0).sum(axis=1) / jnp.maximum(n, 1), jnp.inf)

@@ -5,6 +5,7 @@ import jax
 import jax.numpy as jnp
 
 from ...outcome import B1_HIGH, B1_LOW
+from ..novelty import squared_distances
 from ..operators import gaussian_mutation
 from .base import Algorithm
 from .ns import concatenated
@@ -24,7 +25,7 @@ def cvt_centroids(key, n_cells: int, dim_lo, dim_hi, n_samples: int = 20000, ite
     c = x[jax.random.choice(k2, n_samples, (n_cells,), replace=False)]
 
     def step(c, _):
-        lab = jnp.argmin(jnp.sum((x[:, None] - c[None]) ** 2, -1), axis=1)
+        lab = jnp.argmin(squared_distances(x, c), axis=1)
         s = jax.ops.segment_sum(x, lab, n_cells)
         n = jax.ops.segment_sum(jnp.ones(n_samples), lab, n_cells)
         return jnp.where(n[:, None] > 0, s / jnp.maximum(n, 1)[:, None], c), None
@@ -45,7 +46,7 @@ class MapElites(Algorithm):
     def insert(self, grid, genomes, desc, masks, energy):
         d, ok = concatenated(desc, masks)
         n = grid["centroids"].shape[0]
-        cell = jnp.argmin(jnp.sum((d[:, None] - grid["centroids"][None]) ** 2, -1), axis=1)
+        cell = jnp.argmin(squared_distances(d, grid["centroids"]), axis=1)
         e = jnp.where(ok, energy, jnp.inf)
         best_e = jax.ops.segment_min(e, cell, n)  # per cell, lowest energy among the batch
         better = best_e < grid["energy"]

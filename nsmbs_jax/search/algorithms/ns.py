@@ -29,7 +29,7 @@ class NS(Algorithm):
         aok = aok & a.filled()
         nov = knn_novelty(d, ok, jnp.concatenate([d, ad]), jnp.concatenate([ok, aok]), jnp.arange(d.shape[0]),
                           state.hyper.k, k_max=self.cfg.k)
-        lam, mu = children.shape[0], self.cfg.mu
+        mu = self.cfg.mu
         child_nov = nov[mu:]
         best = jnp.argsort(-jnp.where(ok[mu:], child_nov, -jnp.inf), stable=True)[: self.cfg.archive_add]
         arch = archive_add(ka, a, outcome.components[best], outcome.masks[best])
