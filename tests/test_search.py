@@ -9,7 +9,7 @@ from nsmbs_jax.outcome import COMPONENT_SLICES, Outcome
 from nsmbs_jax.errors import InputError
 from nsmbs_jax.search import Hyper, SearchConfig, make_search
 from nsmbs_jax.search.archive import Archive, archive_add
-from nsmbs_jax.search.novelty import knn_novelty
+from nsmbs_jax.search.novelty import knn_novelty, squared_distances
 from nsmbs_jax.search.operators import gaussian_mutation, two_point_crossover, vary
 from nsmbs_jax.search.selection import multi_bc_select_from_draws, top_novelty_select
 
@@ -63,6 +63,17 @@ def test_novelty_matches_reference(nq, nr, k, dim, seed, ties):
     # k as a traced per-run value under a wider static bound (the runs axis sweeping k)
     traced = jax.jit(lambda kk: knn_novelty(*args, kk, k_max=k + 3))(jnp.int32(k))
     np.testing.assert_allclose(np.asarray(traced), want, rtol=1e-5, atol=1e-5)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(1, 9), st.integers(1, 40), st.integers(1, 14), st.integers(0, 2**31 - 1))
+def test_squared_distances_match_numpy(nx, ny, dim, seed):
+    """Every pair's squared distance, at the descriptor widths the searches use (1 to 14), against a
+    double loop in float64."""
+    rng = np.random.default_rng(seed)
+    x, y = rng.normal(size=(nx, dim)).astype(np.float32), rng.normal(size=(ny, dim)).astype(np.float32)
+    want = np.array([[np.sum((x[i].astype(np.float64) - y[j]) ** 2) for j in range(ny)] for i in range(nx)])
+    np.testing.assert_allclose(np.asarray(jax.jit(squared_distances)(x, y)), want, rtol=1e-5, atol=1e-6)
 
 
 @settings(max_examples=60, deadline=None)
