@@ -157,8 +157,9 @@ def fit_sensor_type_masks(impl, *, sleeping: bool):
     fitted = {}
     for n in names:
         v = int(getattr(impl, n))
-        if v & ~low & read[n]:
-            bits = [b for b in range(64) if (v & ~low & read[n]) >> b & 1]
+        lost = v & ~low & read[n]
+        if lost:
+            bits = [b for b in range(64) if lost >> b & 1]
             raise InputError(f"MuJoCo Warp (this mujoco-mjx) cannot pass sensor types {bits} of {n} to its kernels; "
                              "drop those sensors or turn sleeping off")
         fitted[n] = v & low
