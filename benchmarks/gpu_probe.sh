@@ -36,6 +36,10 @@
 #       mjxbudget MJX-JAX's rollout with the robot's contact budget against none (benchmarks/mjx_budget.py),
 #             at each solver pair in $MSOLVERS (default 20 10 6 6),
 #             alternating in one process, at $MBATCHES (default 4096 16384), episodes cut to $STEPS (200)
+#       repeat whether a GPU run repeats: `nsmbs run --backend warp --seeds 10` for $RGENS generations (default
+#             30) twice alike, then with NSMBS_WARP_UNROLL=$RUNROLL (default 8); each pair's metrics.jsonl and last
+#             checkpoint compared (same bits, or the first generation whose records differ) in $OUT/repeat.txt
+#             ($RBACKEND picks another backend, e.g. native to try the mode on the CPU)
 #       setup only the installs (and keeping .wpa's part for the next call)
 # Each part has its own timeout (env *_TIMEOUT) so that a call ends inside the device's 600 s.
 set -u
@@ -190,9 +194,30 @@ print(min(r, key=lambda x: x['rollout_s'])['warp_unroll'] if r else 1)")
       $(solver_args "${MSOLVERS:-20 10 6 6}") \
       --steps ${STEPS:-200} --repeats ${REPEATS:-3} --json "$OUT/mjx_budget.json" 2>&1 | quiet 14
     ;;
+  repeat)
+    R="python3 -m nsmbs_jax.cli run --robot kuka_iiwa14 --object cube --backend ${RBACKEND:-warp} --seeds 10 --generations ${RGENS:-30} --quiet"
+    rm -rf /tmp/rep_a /tmp/rep_b /tmp/rep_u
+    timeout ${RUN_TIMEOUT:-150} $R --out /tmp/rep_a 2>&1 | grep -v -i warning | tail -2
+    timeout ${RUN_TIMEOUT:-150} $R --out /tmp/rep_b 2>&1 | grep -v -i warning | tail -2
+    NSMBS_WARP_UNROLL=${RUNROLL:-8} timeout ${RUN_TIMEOUT:-150} $R --out /tmp/rep_u 2>&1 | grep -v -i warning | tail -2
+    for d in a b u; do mkdir -p "$OUT/repeat_$d" && cp /tmp/rep_$d/metrics.jsonl /tmp/rep_$d/timing.jsonl "$OUT/repeat_$d/" 2>/dev/null; done
+    RUNROLL=${RUNROLL:-8} python3 - <<'PY' 2>&1 | tee -a "$OUT/repeat.txt"
+import json, os, jax, numpy as np
+from nsmbs_jax.runs import checkpoint
+def first_diff(x, y):
+    a, b = (open(f"/tmp/rep_{d}/metrics.jsonl").read().splitlines() for d in (x, y))
+    gens = [json.loads(u)["generation"] for u, v in zip(a, b) if u != v]
+    ca, cb = (checkpoint.load(f"/tmp/rep_{d}/checkpoints", checkpoint.available(f"/tmp/rep_{d}/checkpoints")[-1]) for d in (x, y))
+    same = all(np.array_equal(u, v) for u, v in zip(jax.tree.leaves(ca), jax.tree.leaves(cb)))
+    return f"runs {x} and {y}: " + ("the same records and last checkpoint, bit for bit" if same and not gens and len(a) == len(b)
+                                     else f"differ (first differing record at generation {min(gens) if gens else '-'}; last checkpoint {'same' if same else 'differs'})")
+print(first_diff("a", "b"), "(alike)")
+print(first_diff("a", "u"), f"(unroll 1 and {os.environ['RUNROLL']})")
+PY
+    ;;
   setup)
     ;;
   *)
-    echo "unknown mode $1 (mjx, warp, wphys, wgraph, wcause, split, cli, chunks, stages, unroll, cputhreads, mjxbudget, setup)"; exit 2
+    echo "unknown mode $1 (mjx, warp, wphys, wgraph, wcause, split, cli, chunks, stages, unroll, cputhreads, mjxbudget, repeat, setup)"; exit 2
     ;;
 esac

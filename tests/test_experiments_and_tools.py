@@ -197,3 +197,38 @@ def test_replay_and_export_use_the_runs_physics_options():
     assert _scene_options({"iterations": 6, "ls_iterations": 6, "sleep": True}) == SceneOptions(iterations=6, ls_iterations=6)
     assert _scene_options({"sleep": False}) == SceneOptions(sleep=False)
     assert _scene_options({"robot": "baxter"}) == SceneOptions(sleep=False)
+
+
+def test_contacts_over_run_tiny(tmp_path):
+    """The contacts/solver profile of a run's checkpointed populations: a row per kept checkpoint, one
+    episode per seed; the good Kuka + cube grasp touches the object and the start pose does not."""
+    sys.path.insert(0, os.path.join(ROOT, "benchmarks"))
+    from contacts_over_run import episode_profile, main
+    from helpers import FIXTURES
+    from nsmbs_jax.errors import InputError
+    from nsmbs_jax.evaluate import make_evaluator
+    from nsmbs_jax.runs import RunConfig, run
+    from nsmbs_jax.scenes import awake
+    from nsmbs_jax.search import SearchConfig
+    import mujoco
+
+    d = str(tmp_path / "run")
+    run(RunConfig(robot="kuka_iiwa14", object="cube", seeds=2, generations=2, checkpoint_every=1, threads=2,
+                  search=SearchConfig(mu=4, lam=2, k=2, archive_size=10, archive_add=1)), d, progress=False)
+    js = tmp_path / "c.json"
+    assert main([d, "--generations", "0", "2", "--per-seed", "1", "--json", str(js)]) == 0
+    rows = json.load(open(js))
+    assert [r["generation"] for r in rows] == [0, 2] and all(r["episodes"] == 2 for r in rows)
+    assert all(r["nefc_mean"] >= r["ncon_mean"] > 0 and r["niter_batch_max_mean"] >= r["niter_mean"] for r in rows)
+    with pytest.raises(InputError, match=r"no checkpoint for generation\(s\) \[7\]"):
+        main([d, "--generations", "7"])
+
+    ev = make_evaluator("kuka_iiwa14", "cube", "native", threads=1)
+    sc = ev.scene
+    m = awake(sc.model)
+    from contacts_over_run import _under
+    robot = np.array([_under(m, m.geom_bodyid[g], sc.robot_root_body) for g in range(m.ngeom)])
+    obj = np.array([_under(m, m.geom_bodyid[g], sc.object_body) for g in range(m.ngeom)])
+    ctrl, _ = ev.controls(np.array([FIXTURES["kuka_iiwa14/cube"]["good"]], np.float32))
+    ncon, nefc, niter, touch = episode_profile(m, mujoco.MjData(m), sc.start_key, np.asarray(ctrl[0], np.float64), robot, obj)
+    assert touch.mean() > 0.1 and not touch[0] and (ncon[touch > 0] > 0).all() and (nefc >= ncon).all()

@@ -71,6 +71,8 @@ def test_run_directory_format(reference):
     assert tm["evaluations"] == 2 * 4 * 6  # generation 0 counts as start-up
     assert tm["startup_s"] > 0 and tm["search_s"] > 0 and tm["evaluations_per_s"] == tm["evaluations"] / tm["search_s"]
     assert 0 < tm["steady_s_per_generation"] < tm["search_s"]  # native: one generation a chunk, 3 after the first
+    assert 0 < tm["bookkeeping_s"] < tm["search_s"]
+    assert [n for n, _ in tm["chunk_seconds"]] == [1, 1, 1, 1] and sum(t for _, t in tm["chunk_seconds"]) < tm["search_s"]
 
 
 def test_interrupt_then_resume_is_exact(reference, tmp_path):

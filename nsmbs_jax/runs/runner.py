@@ -241,25 +241,50 @@ def run(config: RunConfig, out_dir: str, *, resume: bool = False, overwrite: boo
     t0, e0 = time.time(), int(host.evaluations.sum())
     done_here = 0
     chunk_s = []  # seconds of each scanned chunk of generations (the first one compiles it)
+    book_s = 0.0  # seconds spent recording and checkpointing
+
+    def plan(stop):
+        """Generations in the next chunk: 0 at the target, on a stop signal or at ``stop_after``."""
+        if gen >= target or stop.flag or (stop_after is not None and done_here >= stop_after):
+            return 0
+        n = min(chunk, target - gen, config.checkpoint_every - gen % config.checkpoint_every)
+        return n if stop_after is None else min(n, stop_after - done_here)
+
+    def keep(g0, g1, ch, out, states):
+        """Records of generations g0 + 1..g1 (one chunk) and the checkpoint that falls on g1."""
+        ch, out = jax.device_get((ch, out))  # one transfer of the chunk, not one per field and seed
+        rows_l, lines_l = [], []
+        for j in range(g1 - g0):
+            rows, lines = record(g0 + 1 + j, ch[j], jax.tree.map(lambda x: x[j], out))
+            rows_l.append(rows)
+            lines_l.append(lines)
+        flush(g0 + 1, g1, rows_l, lines_l)
+        if g1 % config.checkpoint_every == 0 or g1 == target:
+            save_ckpt(g1, states)
+
     with _Stop() as stop:
-        while gen < target and not stop.flag and (stop_after is None or done_here < stop_after):
-            n = min(chunk, target - gen, config.checkpoint_every - gen % config.checkpoint_every)
-            if stop_after is not None:
-                n = min(n, stop_after - done_here)
-            tc = time.time()
-            states, ch, out = search.steps(states, n)
+        n = plan(stop)
+        pending = (n, time.time(), search.steps(states, n)) if n else None
+        while pending is not None:
+            n, tc, (states, ch, out) = pending
             jax.block_until_ready(out)
             chunk_s.append((n, time.time() - tc))
-            rows_l, lines_l = [], []
-            for j in range(n):
-                rows, lines = record(gen + 1 + j, ch[j], jax.tree.map(lambda x: x[j], out))
-                rows_l.append(rows)
-                lines_l.append(lines)
-            flush(gen + 1, gen + n, rows_l, lines_l)
+            g0 = gen
             gen += n
             done_here += n
-            if gen % config.checkpoint_every == 0 or gen == target:
-                save_ckpt(gen, states)
+            # With a jitted search the next chunk is dispatched before this one is recorded, so the
+            # device runs it while the host writes records and checkpoints (nothing is donated: the
+            # state checkpointed below stays valid as the next chunk's input).
+            nxt = plan(stop)
+            pending = (nxt, time.time(), search.steps(states, nxt)) if nxt else None
+            tb = time.time()
+            try:
+                keep(g0, gen, ch, out, states)
+            except BaseException:
+                if pending is not None:  # never left running: jaxlib 0.10's CPU client can hang at exit
+                    jax.block_until_ready(pending[2])
+                raise
+            book_s += time.time() - tb
             if bar is not None:
                 el = max(time.time() - t0, 1e-9)
                 bar.set_postfix(evals_s=f"{(host.evaluations.sum() - e0) / el:.1f}", successes=int(host.successes.sum()))
@@ -269,16 +294,20 @@ def run(config: RunConfig, out_dir: str, *, resume: bool = False, overwrite: boo
     if bar is not None:
         bar.close()
     _append_timing(os.path.join(out_dir, "timing.jsonl"), backend, R, start_gen, gen, t_call, t0, chunk_s,
-                   int(host.evaluations.sum()) - e0)
+                   int(host.evaluations.sum()) - e0, book_s)
     summary = _summary(config, backend, seeds, variant, host, is_mug, gen)
     write_json(os.path.join(out_dir, "summary.json"), summary)
     return summary
 
 
-def _append_timing(path, backend, runs, g0, g1, t_call, t_loop, chunk_s, evaluations):
+def _append_timing(path, backend, runs, g0, g1, t_call, t_loop, chunk_s, evaluations, bookkeeping_s):
     """One line of timing.jsonl: ``startup_s`` (evaluator, compiles, generation 0 or the restore),
     ``search_s`` (generations g0..g1, checkpoints and records included), ``steady_s_per_generation``
-    (the scanned chunks after the first, which compiled the scan; None with a single chunk)."""
+    (the scanned chunks after the first, which compiled the scan; None with a single chunk; from a
+    chunk's dispatch to its end, so with a jitted search it includes any wait for the host's
+    bookkeeping of the chunk before), ``bookkeeping_s`` (records and checkpoints, which a jitted
+    search overlaps with the next chunk), ``chunk_seconds`` ([generations, seconds] of each chunk, to
+    show whether a generation's cost changes as the run goes on)."""
     now = time.time()
     later = chunk_s[1:]
     steady = sum(s for _, s in later) / sum(n for n, _ in later) if later else None
@@ -286,7 +315,8 @@ def _append_timing(path, backend, runs, g0, g1, t_call, t_loop, chunk_s, evaluat
             "device": _device_kind(), "startup_s": t_loop - t_call,
             "search_s": now - t_loop, "evaluations": int(evaluations),
             "evaluations_per_s": evaluations / (now - t_loop) if now > t_loop and evaluations else None,
-            "steady_s_per_generation": steady}
+            "steady_s_per_generation": steady, "bookkeeping_s": bookkeeping_s,
+            "chunk_seconds": [[int(n), s] for n, s in chunk_s]}
     with open(path, "a") as fh:
         fh.write(json.dumps(line) + "\n")
 

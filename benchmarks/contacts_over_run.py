@@ -1,0 +1,126 @@
+"""Contacts and solver iterations of a run's population, generation by generation (MuJoCo C, CPU).
+
+    python benchmarks/contacts_over_run.py RUN_DIR [RUN_DIR ...] [--generations 0 100 200] [--per-seed 20] [--json out.json]
+
+A batched GPU step (MJX, MuJoCo Warp) costs what its busiest world costs: the constraint solver's
+loop runs until the last world of the batch converges, and arrays are sized for the most contacts.
+So if a search's later generations take longer on the card than its first, the likely cause is
+that an evolved population touches the object more often. This script checks that on the CPU.
+It reads the population that a run directory checkpointed at each listed generation
+(``--per-seed`` genomes of every seed; default: every checkpoint it kept, which is its newest few,
+so give a short run of the same config too for the early generations: a native run repeats bit
+for bit), replays each genome's episode with MuJoCo's C step on the
+awake scene model (sleeping off, as on the GPU backends) and the evaluator's own controls, and
+reports per generation:
+  - ``ncon_mean`` and ``nefc_mean``: contacts and constraint rows a world carries, averaged over steps;
+  - ``niter_mean``: solver iterations a world needs, averaged over steps;
+  - ``niter_batch_max_mean``: over steps, the mean of the most iterations any sampled world needs
+    (what a batch of these worlds would wait for);
+  - ``touching_share``: share of steps with any robot-object contact.
+The GPU solvers are not MuJoCo C's, so the iteration counts are a proxy. The trend between
+generations is what this measures.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+
+import numpy as np
+
+
+def episode_profile(model, data, key, ctrl, robot_geoms, object_geoms):
+    """Per-step ncon, nefc, solver iterations and robot-object contact of one episode ``ctrl [N, nu]``."""
+    import mujoco
+    N = ctrl.shape[0]
+    ncon, nefc, niter, touch = (np.zeros(N, np.int32) for _ in range(4))
+    mujoco.mj_resetDataKeyframe(model, data, key)
+    for t in range(N):
+        data.ctrl[:] = ctrl[t]
+        mujoco.mj_step(model, data)
+        n = data.ncon
+        ncon[t], nefc[t], niter[t] = n, data.nefc, data.solver_niter[0]
+        if n:
+            g1, g2 = data.contact.geom1[:n], data.contact.geom2[:n]
+            touch[t] = np.any((robot_geoms[g1] & object_geoms[g2]) | (robot_geoms[g2] & object_geoms[g1]))
+    return ncon, nefc, niter, touch
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("run_dirs", nargs="+", metavar="RUN_DIR")
+    p.add_argument("--generations", type=int, nargs="+", help="checkpointed generations (default: all that are kept)")
+    p.add_argument("--per-seed", type=int, default=20, help="genomes of each seed's population to replay")
+    p.add_argument("--json", help="write the rows here")
+    a = p.parse_args(argv)
+
+    import nsmbs_jax  # noqa: F401  (XLA flags before jax starts)
+    import mujoco
+
+    from nsmbs_jax.errors import InputError
+    from nsmbs_jax.evaluate import make_evaluator
+    from nsmbs_jax.runs import RunConfig, checkpoint
+    from nsmbs_jax.scenes import awake
+
+    if a.per_seed < 1:
+        raise InputError(f"--per-seed must be >= 1, got {a.per_seed}")
+    todo, cfg = [], None  # (generation, checkpoint folder)
+    for run_dir in a.run_dirs:
+        cfg_path = os.path.join(run_dir, "config.json")
+        if not os.path.isfile(cfg_path):
+            raise InputError(f"{run_dir} is not a run directory (no config.json)")
+        with open(cfg_path) as fh:
+            c = RunConfig.from_stored(json.load(fh))
+        if cfg is not None and (c.robot, c.object, c.search) != (cfg.robot, cfg.object, cfg.search):
+            raise InputError(f"{run_dir} is another scene or search than {a.run_dirs[0]}")
+        cfg = c
+        ck = os.path.join(run_dir, "checkpoints")
+        todo += [(g, ck) for g in checkpoint.available(ck) if a.generations is None or g in a.generations]
+    todo = sorted(dict(todo).items())  # one folder per generation
+    missing = sorted(set(a.generations or []) - {g for g, _ in todo})
+    if missing or not todo:
+        raise InputError(f"no checkpoint for generation(s) {missing or 'any'} in {', '.join(a.run_dirs)}")
+
+    ev = make_evaluator(cfg.robot, cfg.object, "native", threads=1, interpolation=cfg.interpolation,
+                        options=cfg.scene_options())
+    sc = ev.scene
+    m = awake(sc.model)
+    d = mujoco.MjData(m)
+    body_in = lambda root: np.array([_under(m, m.geom_bodyid[g], root) for g in range(m.ngeom)])  # noqa: E731
+    robot_geoms, object_geoms = body_in(sc.robot_root_body), body_in(sc.object_body)
+    rows = []
+    for g, ck in todo:
+        genomes = np.asarray(checkpoint.load(ck, g)["state"]["pop"]["genomes"])  # [runs, mu, G]
+        pick = genomes[:, :a.per_seed].reshape(-1, genomes.shape[-1])
+        ctrl, _ = ev.controls(np.clip(pick, -1, 1))
+        ctrl = np.asarray(ctrl, np.float64)
+        prof = [episode_profile(m, d, sc.start_key, c, robot_geoms, object_geoms) for c in ctrl]
+        ncon, nefc, niter, touch = (np.stack(x) for x in zip(*prof))  # [episodes, N]
+        row = {"run": os.path.dirname(ck), "scene": f"{cfg.robot}/{cfg.object}", "generation": g, "episodes": len(ctrl),
+               "solver": f"{cfg.iterations}/{cfg.ls_iterations}", "ncon_mean": float(ncon.mean()),
+               "nefc_mean": float(nefc.mean()), "niter_mean": float(niter.mean()),
+               "niter_batch_max_mean": float(niter.max(0).mean()), "ncon_batch_max_mean": float(ncon.max(0).mean()),
+               "touching_share": float(touch.mean())}
+        rows.append(row)
+        print(json.dumps(row), flush=True)
+    print("| generation | episodes | contacts | constraint rows | solver iterations | batch's most iterations | steps touching |")
+    print("|---|---|---|---|---|---|---|")
+    for r in rows:
+        print(f"| {r['generation']} | {r['episodes']} | {r['ncon_mean']:.2f} | {r['nefc_mean']:.1f} | {r['niter_mean']:.2f} | "
+              f"{r['niter_batch_max_mean']:.2f} | {100 * r['touching_share']:.1f} % |")
+    if a.json:
+        with open(a.json, "w") as fh:
+            json.dump(rows, fh, indent=1)
+    return 0
+
+
+def _under(m, body, root):
+    """Whether ``body`` is ``root`` or one of its descendants."""
+    while body != root and body != 0:
+        body = m.body_parentid[body]
+    return body == root
+
+
+if __name__ == "__main__":
+    sys.exit(main())
