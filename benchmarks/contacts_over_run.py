@@ -16,7 +16,7 @@ reports per generation:
   - ``niter_mean``: solver iterations a world needs, averaged over steps;
   - ``niter_batch_max_mean``: over steps, the mean of the most iterations any sampled world needs
     (what a batch of these worlds would wait for);
-  - ``touching_share``: share of steps with any robot-object contact.
+  - ``touching_share``: share of steps with any hand-object contact.
 The GPU solvers are not MuJoCo C's, so the iteration counts are a proxy. The trend between
 generations is what this measures.
 """
@@ -30,9 +30,12 @@ import sys
 import numpy as np
 
 
-def episode_profile(model, data, key, ctrl, robot_geoms, object_geoms):
-    """Per-step ncon, nefc, solver iterations and robot-object contact of one episode ``ctrl [N, nu]``."""
+def episode_profile(model, data, key, ctrl, scene):
+    """Per-step ncon, nefc, solver iterations and hand-object contact (``record.contact_flags``, the
+    evaluator's own test) of one episode ``ctrl [N, nu]`` from keyframe ``key``."""
     import mujoco
+
+    from nsmbs_jax.rollout.record import contact_flags
     N = ctrl.shape[0]
     ncon, nefc, niter, touch = (np.zeros(N, np.int32) for _ in range(4))
     mujoco.mj_resetDataKeyframe(model, data, key)
@@ -42,8 +45,9 @@ def episode_profile(model, data, key, ctrl, robot_geoms, object_geoms):
         n = data.ncon
         ncon[t], nefc[t], niter[t] = n, data.nefc, data.solver_niter[0]
         if n:
-            g1, g2 = data.contact.geom1[:n], data.contact.geom2[:n]
-            touch[t] = np.any((robot_geoms[g1] & object_geoms[g2]) | (robot_geoms[g2] & object_geoms[g1]))
+            c = data.contact
+            touch[t] = contact_flags(scene.geom_class, scene.geom_part, c.geom1[:n], c.geom2[:n], c.dist[:n],
+                                     np.ones(n, bool))["touch"]
     return ncon, nefc, niter, touch
 
 
@@ -87,15 +91,13 @@ def main(argv=None):
     sc = ev.scene
     m = awake(sc.model)
     d = mujoco.MjData(m)
-    body_in = lambda root: np.array([_under(m, m.geom_bodyid[g], root) for g in range(m.ngeom)])  # noqa: E731
-    robot_geoms, object_geoms = body_in(sc.robot_root_body), body_in(sc.object_body)
     rows = []
     for g, ck in todo:
         genomes = np.asarray(checkpoint.load(ck, g)["state"]["pop"]["genomes"])  # [runs, mu, G]
         pick = genomes[:, :a.per_seed].reshape(-1, genomes.shape[-1])
         ctrl, _ = ev.controls(np.clip(pick, -1, 1))
         ctrl = np.asarray(ctrl, np.float64)
-        prof = [episode_profile(m, d, sc.start_key, c, robot_geoms, object_geoms) for c in ctrl]
+        prof = [episode_profile(m, d, sc.start_key, c, sc) for c in ctrl]
         ncon, nefc, niter, touch = (np.stack(x) for x in zip(*prof))  # [episodes, N]
         row = {"run": os.path.dirname(ck), "scene": f"{cfg.robot}/{cfg.object}", "generation": g, "episodes": len(ctrl),
                "solver": f"{cfg.iterations}/{cfg.ls_iterations}", "ncon_mean": float(ncon.mean()),
@@ -113,13 +115,6 @@ def main(argv=None):
         with open(a.json, "w") as fh:
             json.dump(rows, fh, indent=1)
     return 0
-
-
-def _under(m, body, root):
-    """Whether ``body`` is ``root`` or one of its descendants."""
-    while body != root and body != 0:
-        body = m.body_parentid[body]
-    return body == root
 
 
 if __name__ == "__main__":

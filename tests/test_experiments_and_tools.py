@@ -226,9 +226,6 @@ def test_contacts_over_run_tiny(tmp_path):
     ev = make_evaluator("kuka_iiwa14", "cube", "native", threads=1)
     sc = ev.scene
     m = awake(sc.model)
-    from contacts_over_run import _under
-    robot = np.array([_under(m, m.geom_bodyid[g], sc.robot_root_body) for g in range(m.ngeom)])
-    obj = np.array([_under(m, m.geom_bodyid[g], sc.object_body) for g in range(m.ngeom)])
     ctrl, _ = ev.controls(np.array([FIXTURES["kuka_iiwa14/cube"]["good"]], np.float32))
-    ncon, nefc, niter, touch = episode_profile(m, mujoco.MjData(m), sc.start_key, np.asarray(ctrl[0], np.float64), robot, obj)
+    ncon, nefc, niter, touch = episode_profile(m, mujoco.MjData(m), sc.start_key, np.asarray(ctrl[0], np.float64), sc)
     assert touch.mean() > 0.1 and not touch[0] and (ncon[touch > 0] > 0).all() and (nefc >= ncon).all()
