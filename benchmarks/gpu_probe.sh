@@ -40,6 +40,10 @@
 #             30) twice alike, then with NSMBS_WARP_UNROLL=$RUNROLL (default 8); each pair's metrics.jsonl and last
 #             checkpoint compared (same bits, or the first generation whose records differ) in $OUT/repeat.txt
 #             ($RBACKEND picks another backend, e.g. native to try the mode on the CPU)
+#       episode the whole-episode rollout (NSMBS_WARP_ROLLOUT=episode) against the scan of steps ($ROLLOUTS,
+#             one process each): the 10-seed rollout and generation, then physics at $WBATCHES with raw
+#       detcost what MuJoCo Warp's determinism costs (NSMBS_WARP_DETERMINISTIC in $DETS, default none all
+#             none all, one process each): the 10-seed generation, then physics at $WBATCHES with raw
 #       setup only the installs (and keeping .wpa's part for the next call)
 # Each part has its own timeout (env *_TIMEOUT) so that a call ends inside the device's 600 s.
 set -u
@@ -196,11 +200,13 @@ print(min(r, key=lambda x: x['rollout_s'])['warp_unroll'] if r else 1)")
     ;;
   repeat)
     R="python3 -m nsmbs_jax.cli run --robot kuka_iiwa14 --object cube --backend ${RBACKEND:-warp} --seeds 10 --generations ${RGENS:-30} --quiet"
+    RGENS_SHOWN="${RGENS:-30} generations"
     rm -rf /tmp/rep_a /tmp/rep_b /tmp/rep_u
     timeout ${RUN_TIMEOUT:-150} $R --out /tmp/rep_a 2>&1 | grep -v -i warning | tail -2
     timeout ${RUN_TIMEOUT:-150} $R --out /tmp/rep_b 2>&1 | grep -v -i warning | tail -2
     NSMBS_WARP_UNROLL=${RUNROLL:-8} timeout ${RUN_TIMEOUT:-150} $R --out /tmp/rep_u 2>&1 | grep -v -i warning | tail -2
     for d in a b u; do mkdir -p "$OUT/repeat_$d" && cp /tmp/rep_$d/metrics.jsonl /tmp/rep_$d/timing.jsonl "$OUT/repeat_$d/" 2>/dev/null; done
+    echo "NSMBS_WARP_DETERMINISTIC=${NSMBS_WARP_DETERMINISTIC:-none}, $RGENS_SHOWN" | tee -a "$OUT/repeat.txt"
     RUNROLL=${RUNROLL:-8} python3 - <<'PY' 2>&1 | tee -a "$OUT/repeat.txt"
 import json, os, jax, numpy as np
 from nsmbs_jax.runs import checkpoint
@@ -215,9 +221,34 @@ print(first_diff("a", "b"), "(alike)")
 print(first_diff("a", "u"), f"(unroll 1 and {os.environ['RUNROLL']})")
 PY
     ;;
+  episode)
+    # the whole-episode rollout (NSMBS_WARP_ROLLOUT=episode) against the scan of steps, one process each,
+    # in the order of $ROLLOUTS: the 500 episodes alone and the 10-seed generation; then physics at
+    # $WBATCHES with raw MuJoCo Warp alongside, episode mode
+    for r in ${ROLLOUTS:-episode step episode step}; do
+      NSMBS_WARP_ROLLOUT=$r timeout ${EP_TIMEOUT:-120} python3 benchmarks/search_split.py --backend warp \
+        --seeds 10 --repeats ${REPEATS:-3} --scan 3 --only rollout generation scan 2>&1 | grep '^{\|rror' | tee -a "$OUT/episode_search.jsonl"
+    done
+    NSMBS_WARP_ROLLOUT=episode timeout ${WPHYS_TIMEOUT:-150} $B --backends warp --batches ${WBATCHES:-512 16384} --solver 20 10 \
+      --json "$OUT/episode_physics.json" 2>&1 | quiet 4
+    keep_kernels
+    ;;
+  detcost)
+    # what MuJoCo Warp's determinism (NSMBS_WARP_DETERMINISTIC) costs: the 10-seed generation
+    # (search_split.py) and physics at $WBATCHES (ours and raw, both with the same setting), one
+    # process per setting in $DETS, in the order given (default: none all none all)
+    for det in ${DETS:-none all none all}; do
+      NSMBS_WARP_DETERMINISTIC=$det timeout ${DET_TIMEOUT:-100} python3 benchmarks/search_split.py --backend warp \
+        --seeds 10 --repeats ${REPEATS:-3} --scan 3 --only generation scan 2>&1 | grep '^{\|rror' | tee -a "$OUT/detcost_search.jsonl"
+    done
+    for det in $(echo ${DETS:-none all} | tr ' ' '\n' | awk '!s[$0]++'); do
+      NSMBS_WARP_DETERMINISTIC=$det timeout ${WPHYS_TIMEOUT:-150} $B --backends warp --batches ${WBATCHES:-512 16384} --solver 20 10 \
+        --json "$OUT/detcost_physics_$det.json" 2>&1 | quiet 4
+    done
+    ;;
   setup)
     ;;
   *)
-    echo "unknown mode $1 (mjx, warp, wphys, wgraph, wcause, split, cli, chunks, stages, unroll, cputhreads, mjxbudget, repeat, setup)"; exit 2
+    echo "unknown mode $1 (mjx, warp, wphys, wgraph, wcause, split, cli, chunks, stages, unroll, cputhreads, mjxbudget, repeat, episode, detcost, setup)"; exit 2
     ;;
 esac

@@ -114,6 +114,66 @@ def test_warp_repeats_bit_for_bit_on_the_cpu_device():
         np.testing.assert_array_equal(np.asarray(x), np.asarray(y), err_msg=k)
 
 
+def test_determinism_from_the_environment(monkeypatch):
+    """NSMBS_WARP_DETERMINISTIC names MuJoCo Warp's determinism bits; a part that is not one is a one-line error."""
+    from mujoco.mjx.third_party.mujoco_warp._src.types import DeterminismType as t
+
+    from nsmbs_jax.errors import InputError
+    monkeypatch.delenv("NSMBS_WARP_DETERMINISTIC", raising=False)
+    assert warp_backend.determinism() == 0
+    for raw, want in [("none", 0), ("ALL", t.ALL), ("contacts", t.CONTACTS), ("contacts+atomics", t.CONTACTS | t.ATOMICS),
+                      ("constraint,contacts", t.CONTACTS | t.CONSTRAINT)]:
+        monkeypatch.setenv("NSMBS_WARP_DETERMINISTIC", raw)
+        assert warp_backend.determinism() == int(want), raw
+    monkeypatch.setenv("NSMBS_WARP_DETERMINISTIC", "contacts+sorted")
+    with pytest.raises(InputError, match="sorted is not one of none, all"):
+        warp_backend.determinism()
+
+
+def test_deterministic_warp_gives_the_same_episodes(monkeypatch):
+    """With every determinism part on, the model carries the bits and the episodes are the default's
+    (sorting contacts may change the order of float sums, so within float32 noise)."""
+    from nsmbs_jax.scenes import awake
+    ev = evaluator("kuka_iiwa14", "cube", "native")
+    ctrl, _ = ev._controls(jnp.asarray(fixture_genomes("kuka_iiwa14/cube")))
+    ctrl = ctrl[:, :80]
+    a = jax.jit(warp_backend.make_batch_rollout(ev.scene, 2))(ctrl)
+    monkeypatch.setenv("NSMBS_WARP_DETERMINISTIC", "all")
+    m = awake(sensors.sensor_model(ev.scene))  # as put_scene runs it
+    assert int(warp_backend.put_model(m).opt._impl.deterministic) == warp_backend.determinism() == 7
+    monkeypatch.setattr(warp_backend, "put_scene", warp_backend.put_scene.__wrapped__)  # not the cached model
+    b = jax.jit(warp_backend.make_batch_rollout.__wrapped__(ev.scene, 2))(ctrl)
+    assert np.asarray(b.finite).all()
+    for k, x, y in zip(a._fields, a, b):
+        np.testing.assert_allclose(np.asarray(y, float), np.asarray(x, float), rtol=1e-4, atol=1e-5, err_msg=k)
+
+
+def test_episode_rollout_gives_the_step_records(monkeypatch):
+    """NSMBS_WARP_ROLLOUT=episode (the whole episode in one FFI call) gives the step rollout's records
+    bit for bit on Warp's CPU device, again on a second call (its kept buffers are reset), and flags a
+    starved contact pool as the step rollout does; a mode that is not one is a one-line error."""
+    from nsmbs_jax.errors import InputError
+    ev = evaluator("kuka_iiwa14", "cube", "native")
+    ctrl, _ = ev._controls(jnp.asarray(fixture_genomes("kuka_iiwa14/cube")))
+    ctrl = ctrl[:, :60]
+    monkeypatch.delenv("NSMBS_WARP_ROLLOUT", raising=False)
+    assert warp_backend.rollout_mode() == "step"
+    a = jax.jit(warp_backend.make_batch_rollout(ev.scene, 2))(ctrl)
+    monkeypatch.setenv("NSMBS_WARP_ROLLOUT", "episode")
+    f = jax.jit(warp_backend.make_batch_rollout.__wrapped__(ev.scene, 2))
+    b, c = f(ctrl), f(ctrl)
+    for k, x, y, z in zip(a._fields, a, b, c):
+        np.testing.assert_array_equal(np.asarray(y), np.asarray(x), err_msg=k)
+        np.testing.assert_array_equal(np.asarray(z), np.asarray(x), err_msg=k)
+    starved = jax.jit(warp_backend.make_batch_rollout.__wrapped__(ev.scene, 2, contacts=1))(ctrl[:, :5])
+    assert not np.asarray(starved.finite).any()
+    with pytest.raises(ValueError, match="runs 2 worlds"):
+        f(jnp.concatenate([ctrl, ctrl]))
+    monkeypatch.setenv("NSMBS_WARP_ROLLOUT", "scan")
+    with pytest.raises(InputError, match="NSMBS_WARP_ROLLOUT=scan is not one of step, episode"):
+        warp_backend.rollout_mode()
+
+
 def test_solver_iteration_cap_is_not_an_overflow(monkeypatch):
     """A solver capped at one iteration with zero tolerance sets MuJoCo Warp's ITERATIONS bit on
     every step with contacts; MuJoCo's C solver just stops there too, so the episode must stay

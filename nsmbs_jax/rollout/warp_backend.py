@@ -15,8 +15,9 @@ never as a silently wrong result. MuJoCo Warp's in-kernel overflow prints are of
 
 The worlds of one call share the contact pool, and on a GPU MuJoCo Warp fills it with atomics,
 so contacts may come in a different order from run to run: unlike ``native`` (bit-identical at any
-thread count), a ``warp`` run is not promised to repeat bit for bit on a GPU (not measured yet; on
-Warp's CPU device it does, ``tests/test_warp_backend.py``). Needs the optional ``warp-lang`` package (``pip install 'nsmbs_jax[warp]'``).
+thread count), a ``warp`` run is not promised to repeat bit for bit on a GPU (on Warp's CPU device it
+does, ``tests/test_warp_backend.py``). ``NSMBS_WARP_DETERMINISTIC=all`` turns on MuJoCo Warp's
+determinism (:func:`determinism`: sorted contacts, canonical constraint rows, run-to-run atomics). Needs the optional ``warp-lang`` package (``pip install 'nsmbs_jax[warp]'``).
 """
 from __future__ import annotations
 
@@ -103,6 +104,35 @@ def scan_unroll() -> int:
     return k
 
 
+#: parts of MuJoCo Warp's determinism (``opt.deterministic``, mujoco-mjx >= 4.2) that ``NSMBS_WARP_DETERMINISTIC`` names
+DETERMINISM_PARTS = ("contacts", "constraint", "atomics")
+
+
+def determinism() -> int:
+    """MuJoCo Warp's ``opt.deterministic`` bitmask from ``NSMBS_WARP_DETERMINISTIC``: ``none`` (the
+    default), ``all``, or parts joined by ``+`` (``contacts``: contacts sorted into a stable order;
+    ``constraint``: constraint rows in a canonical order; ``atomics``: floating-point atomic sums that
+    come out the same from run to run). On a GPU the pool of contacts and some sums are filled by
+    atomics, so without these a run need not repeat bit for bit; they add sorting kernels to a step.
+    A name that is not a part is a one-line error; a MuJoCo Warp without the option (3.x) is one too
+    unless the value is ``none``."""
+    from ..errors import InputError
+    raw = os.environ.get("NSMBS_WARP_DETERMINISTIC", "none").strip().lower()
+    parts = set(DETERMINISM_PARTS) if raw == "all" else {p.strip() for p in raw.replace(",", "+").split("+")} - {"none", ""}
+    unknown = sorted(parts - set(DETERMINISM_PARTS))
+    if unknown:
+        raise InputError(f"NSMBS_WARP_DETERMINISTIC={raw}: {', '.join(unknown)} is not one of none, all, "
+                         f"{', '.join(DETERMINISM_PARTS)} (parts joined by +)")
+    if not parts:
+        return 0
+    try:
+        from mujoco.mjx.third_party.mujoco_warp._src.types import DeterminismType as t
+    except ImportError:
+        raise InputError(f"NSMBS_WARP_DETERMINISTIC={raw}: this mujoco-mjx's MuJoCo Warp has no determinism option "
+                         "(needs mujoco-mjx 4.2 or later)") from None
+    return int(sum(int(getattr(t, p.upper())) for p in parts))
+
+
 def graph_cache_sizes() -> list[int]:
     """CUDA graphs cached by each of MJX's MuJoCo Warp FFI calls made so far in this process (all 0 on
     the CPU). In the ``WARP`` graph mode a call keeps at most 32, keyed by its buffers' addresses, so a
@@ -119,13 +149,18 @@ def put_model(m):
     """MJX Warp model of an ``MjModel``, with MuJoCo Warp's in-kernel overflow prints off (unless
     ``NSMBS_WARP_VERBOSE``): a printf per world and step ("linesearch iterations limit reached")
     floods the log and costs GPU time, while the overflow bits themselves are still set and read.
-    The graph mode is :func:`graph_mode`'s, and the sensor-type masks are cut to what MJX's FFI
+    The graph mode is :func:`graph_mode`'s, the determinism :func:`determinism`'s, and the sensor-type masks are cut to what MJX's FFI
     call can take (:func:`fit_sensor_type_masks`)."""
     from mujoco import mjx
     with jax.ensure_compile_time_eval():
         mx = mjx.put_model(m, impl="warp", graph_mode=graph_mode())
+    impl = mx.opt._impl
     if not os.environ.get("NSMBS_WARP_VERBOSE"):
-        mx = mx.replace(opt=mx.opt.replace(_impl=mx.opt._impl.replace(warn_overflow=0)))
+        impl = impl.replace(warn_overflow=0)
+    det = determinism()
+    if det:
+        impl = impl.replace(deterministic=det)
+    mx = mx.replace(opt=mx.opt.replace(_impl=impl))
     import mujoco
     sleeping = bool(m.opt.enableflags & mujoco.mjtEnableBit.mjENBL_SLEEP)
     return mx.replace(_impl=fit_sensor_type_masks(mx._impl, sleeping=sleeping))
@@ -181,15 +216,48 @@ def put_scene(scene):
         raise InputError(f"MuJoCo Warp cannot run scene {scene.name}: {str(exc).splitlines()[0]}") from None
 
 
+#: values of ``NSMBS_WARP_ROLLOUT`` (see :func:`rollout_mode`)
+ROLLOUT_MODES = ("step", "episode")
+
+
+def rollout_mode() -> str:
+    """How a batch of episodes reaches MuJoCo Warp: ``step`` (the default: ``mjx.step`` in a
+    ``jax.lax.scan``, one FFI call a step) or ``episode`` (``rollout.warp_episode``: the whole episode
+    in one FFI call, one captured graph replayed per step). ``NSMBS_WARP_ROLLOUT`` picks it."""
+    mode = os.environ.get("NSMBS_WARP_ROLLOUT", "step").strip().lower()
+    if mode not in ROLLOUT_MODES:
+        from ..errors import InputError
+        raise InputError(f"NSMBS_WARP_ROLLOUT={mode} is not one of {', '.join(ROLLOUT_MODES)}")
+    return mode
+
+
+@functools.lru_cache(maxsize=64)
+def _episode_rollout(scene, nworld: int, nstep: int, contacts: int):
+    from .warp_episode import make_episode_rollout
+    return make_episode_rollout(scene, nworld, nstep, contacts)
+
+
 @functools.lru_cache(maxsize=64)
 def make_batch_rollout(scene, nworld: int, contacts: int | None = None):
     """Returns ``rollout(ctrl [nworld, N, nu]) -> Record [nworld, N, ...]`` (pure and jittable).
 
     ``nworld`` is fixed because MuJoCo Warp sizes its contact pool for all worlds of the call:
-    ``contacts`` (default ``Scene.contact_budget``) a world.
+    ``contacts`` (default ``Scene.contact_budget``) a world. :func:`rollout_mode` picks how the steps
+    are run; both give the same records.
     """
     if contacts is None:
         contacts = scene.contact_budget
+    if rollout_mode() == "episode":
+        why = available()
+        if why:
+            from ..errors import InputError
+            raise InputError(why)
+
+        def by_episode(ctrl) -> Record:
+            if ctrl.shape[0] != nworld:
+                raise ValueError(f"this rollout runs {nworld} worlds, got a batch of {ctrl.shape[0]}")
+            return _episode_rollout(scene, nworld, int(ctrl.shape[1]), contacts)(ctrl)
+        return by_episode
     from mujoco import mjx
     m, mx = put_scene(scene)
     real = ~not_an_overflow()

@@ -8,7 +8,7 @@ import numpy as np
 import warp as wp
 
 from ..scenes import awake
-from .warp_backend import constraint_budget
+from .warp_backend import constraint_budget, determinism
 
 
 @wp.kernel
@@ -32,6 +32,7 @@ def raw_warp(scene, ctrl):
     B, N, nu = ctrl.shape
     mw = mjw.put_model(m)
     mw.opt.warn_overflow = 0
+    mw.opt.deterministic = determinism()  # as the backend runs it (NSMBS_WARP_DETERMINISTIC)
     k = scene.contact_budget
     d = mjw.make_data(m, nworld=B, naconmax=k * B, njmax=constraint_budget(m, k))
     q0 = wp.array(np.tile(scene.initial_qpos(), (B, 1)).astype(np.float32))
