@@ -37,7 +37,8 @@
 #             at each solver pair in $MSOLVERS (default 20 10 6 6),
 #             alternating in one process, at $MBATCHES (default 4096 16384), episodes cut to $STEPS (200)
 #       repeat whether a GPU run repeats: `nsmbs run --backend warp --seeds 10` for $RGENS generations (default
-#             30) twice alike, then with NSMBS_WARP_UNROLL=$RUNROLL (default 8); each pair's metrics.jsonl and last
+#             30) twice alike for each NSMBS_WARP_DETERMINISTIC in $RDETS (default none), then with
+#             NSMBS_WARP_UNROLL=$RUNROLL (default 8; 0: not run); each pair's metrics.jsonl and last
 #             checkpoint compared (same bits, or the first generation whose records differ) in $OUT/repeat.txt
 #             ($RBACKEND picks another backend, e.g. native to try the mode on the CPU)
 #       episode the whole-episode rollout (NSMBS_WARP_ROLLOUT=episode) against the scan of steps ($ROLLOUTS,
@@ -199,15 +200,19 @@ print(min(r, key=lambda x: x['rollout_s'])['warp_unroll'] if r else 1)")
       --steps ${STEPS:-200} --repeats ${REPEATS:-3} --json "$OUT/mjx_budget.json" 2>&1 | quiet 14
     ;;
   repeat)
+    # for each NSMBS_WARP_DETERMINISTIC value in $RDETS (default none): two alike runs, a_<det> and b_<det>;
+    # then, unless RUNROLL=0, one run at unroll $RUNROLL (u_<first det>) compared with a_<first det>
     R="python3 -m nsmbs_jax.cli run --robot kuka_iiwa14 --object cube --backend ${RBACKEND:-warp} --seeds 10 --generations ${RGENS:-30} --quiet"
-    RGENS_SHOWN="${RGENS:-30} generations"
-    rm -rf /tmp/rep_a /tmp/rep_b /tmp/rep_u
-    timeout ${RUN_TIMEOUT:-150} $R --out /tmp/rep_a 2>&1 | grep -v -i warning | tail -2
-    timeout ${RUN_TIMEOUT:-150} $R --out /tmp/rep_b 2>&1 | grep -v -i warning | tail -2
-    NSMBS_WARP_UNROLL=${RUNROLL:-8} timeout ${RUN_TIMEOUT:-150} $R --out /tmp/rep_u 2>&1 | grep -v -i warning | tail -2
-    for d in a b u; do mkdir -p "$OUT/repeat_$d" && cp /tmp/rep_$d/metrics.jsonl /tmp/rep_$d/timing.jsonl "$OUT/repeat_$d/" 2>/dev/null; done
-    echo "NSMBS_WARP_DETERMINISTIC=${NSMBS_WARP_DETERMINISTIC:-none}, $RGENS_SHOWN" | tee -a "$OUT/repeat.txt"
-    RUNROLL=${RUNROLL:-8} python3 - <<'PY' 2>&1 | tee -a "$OUT/repeat.txt"
+    RDETS=${RDETS:-none}; first=${RDETS%% *}; runs=""
+    for det in $RDETS; do runs="$runs a_$det:$det:1 b_$det:$det:1"; done
+    [ "${RUNROLL:-8}" != 0 ] && runs="$runs u_$first:$first:${RUNROLL:-8}"
+    for r in $runs; do
+      IFS=: read -r name det un <<< "$r"; rm -rf /tmp/rep_$name
+      NSMBS_WARP_DETERMINISTIC=$det NSMBS_WARP_UNROLL=$un timeout ${RUN_TIMEOUT:-150} $R --out /tmp/rep_$name 2>&1 | grep -v -i warning | tail -2
+      mkdir -p "$OUT/repeat_$name" && cp /tmp/rep_$name/metrics.jsonl /tmp/rep_$name/timing.jsonl "$OUT/repeat_$name/" 2>/dev/null
+    done
+    echo "${RGENS:-30} generations, rollout ${NSMBS_WARP_ROLLOUT:-step}" | tee -a "$OUT/repeat.txt"
+    RDETS=$RDETS RUNROLL=${RUNROLL:-8} python3 - <<'PY' 2>&1 | tee -a "$OUT/repeat.txt"
 import json, os, jax, numpy as np
 from nsmbs_jax.runs import checkpoint
 def first_diff(x, y):
@@ -217,8 +222,17 @@ def first_diff(x, y):
     same = all(np.array_equal(u, v) for u, v in zip(jax.tree.leaves(ca), jax.tree.leaves(cb)))
     return f"runs {x} and {y}: " + ("the same records and last checkpoint, bit for bit" if same and not gens and len(a) == len(b)
                                      else f"differ (first differing record at generation {min(gens) if gens else '-'}; last checkpoint {'same' if same else 'differs'})")
-print(first_diff("a", "b"), "(alike)")
-print(first_diff("a", "u"), f"(unroll 1 and {os.environ['RUNROLL']})")
+dets = os.environ["RDETS"].split()
+for det in dets:
+    try:
+        print(first_diff(f"a_{det}", f"b_{det}"), f"(alike, NSMBS_WARP_DETERMINISTIC={det})")
+    except Exception as e:
+        print(f"a_{det} / b_{det}: {type(e).__name__}: {e}")
+if os.environ["RUNROLL"] != "0":
+    try:
+        print(first_diff(f"a_{dets[0]}", f"u_{dets[0]}"), f"(unroll 1 and {os.environ['RUNROLL']})")
+    except Exception as e:
+        print(f"u: {type(e).__name__}: {e}")
 PY
     ;;
   episode)

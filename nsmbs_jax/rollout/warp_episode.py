@@ -25,7 +25,6 @@ No ``from __future__ import annotations``: Warp reads the kernels' and the FFI f
 import os
 import threading
 
-import jax
 import jax.numpy as jnp
 import mujoco.mjx.third_party.mujoco_warp as mjw
 import numpy as np
