@@ -38,7 +38,7 @@
 #             alternating in one process, at $MBATCHES (default 4096 16384), episodes cut to $STEPS (200)
 #       repeat whether a GPU run repeats: `nsmbs run --backend warp --seeds 10` for $RGENS generations (default
 #             30) twice alike for each NSMBS_WARP_DETERMINISTIC in $RDETS (default none), then with
-#             NSMBS_WARP_UNROLL=$RUNROLL (default 8; 0: not run); each pair's metrics.jsonl and last
+#             NSMBS_WARP_UNROLL=$RUNROLL (default 0: not run; it unrolls only the step scan); each pair's metrics.jsonl and last
 #             checkpoint compared (same bits, or the first generation whose records differ) in $OUT/repeat.txt
 #             ($RBACKEND picks another backend, e.g. native to try the mode on the CPU)
 #       episode the whole-episode rollout (NSMBS_WARP_ROLLOUT=episode) against the scan of steps ($ROLLOUTS,
@@ -89,6 +89,7 @@ case "${1:-mjx}" in
     wphys
     ;;
   wgraph)
+    export NSMBS_WARP_ROLLOUT=step  # a diagnostic of the step scan (MJX's per-step FFI calls)
     # episodes cut to $STEPS steps (the rollout alone, as bench --steps does): a mode that recaptures
     # costs ~18 ms a step, so whole episodes would not fit one call
     S="--steps ${STEPS:-400}"
@@ -115,6 +116,7 @@ print(max(r)[1] if r else 'default')")
     unset NSMBS_WARP_GRAPH
     ;;
   wcause)
+    export NSMBS_WARP_ROLLOUT=step  # a diagnostic of the step scan (MJX's per-step FFI calls)
     # why the rollout recaptured when called on its own (found in session 10: XLA's dynamic-slice fusion
     # fed the FFI call slices of the stacked controls/outputs at a new address every step): one process
     # per way of calling it (warp_graph_probe.py variants) and per XLA flag in $WXLA, all with the old
@@ -178,6 +180,7 @@ print(min(r, key=lambda x: x['ms_per_step'])['step_io'] if r else '')" 2>/dev/nu
     keep_kernels
     ;;
   unroll)
+    export NSMBS_WARP_ROLLOUT=step  # a diagnostic of the step scan (MJX's per-step FFI calls)
     # split_at K FILE ARGS...: the 10-seed search_split.py at unroll K, its rows appended to $OUT/FILE
     split_at() { NSMBS_WARP_UNROLL=$1 timeout ${UNROLL_TIMEOUT:-100} python3 benchmarks/search_split.py --backend warp \
       --seeds 10 --repeats ${REPEATS:-3} "${@:3}" 2>&1 | grep '^{\|rror' | tee -a "$OUT/$2"; }
@@ -201,18 +204,18 @@ print(min(r, key=lambda x: x['rollout_s'])['warp_unroll'] if r else 1)")
     ;;
   repeat)
     # for each NSMBS_WARP_DETERMINISTIC value in $RDETS (default none): two alike runs, a_<det> and b_<det>;
-    # then, unless RUNROLL=0, one run at unroll $RUNROLL (u_<first det>) compared with a_<first det>
+    # then, if RUNROLL is set (not 0), one run at unroll $RUNROLL (u_<first det>) compared with a_<first det>
     R="python3 -m nsmbs_jax.cli run --robot kuka_iiwa14 --object cube --backend ${RBACKEND:-warp} --seeds 10 --generations ${RGENS:-30} --quiet"
     RDETS=${RDETS:-none}; first=${RDETS%% *}; runs=""
     for det in $RDETS; do runs="$runs a_$det:$det:1 b_$det:$det:1"; done
-    [ "${RUNROLL:-8}" != 0 ] && runs="$runs u_$first:$first:${RUNROLL:-8}"
+    [ "${RUNROLL:-0}" != 0 ] && runs="$runs u_$first:$first:${RUNROLL:-0}"  # unrolls only the step scan
     for r in $runs; do
       IFS=: read -r name det un <<< "$r"; rm -rf /tmp/rep_$name
       NSMBS_WARP_DETERMINISTIC=$det NSMBS_WARP_UNROLL=$un timeout ${RUN_TIMEOUT:-150} $R --out /tmp/rep_$name 2>&1 | grep -v -i warning | tail -2
       mkdir -p "$OUT/repeat_$name" && cp /tmp/rep_$name/metrics.jsonl /tmp/rep_$name/timing.jsonl "$OUT/repeat_$name/" 2>/dev/null
     done
     echo "${RGENS:-30} generations, rollout ${NSMBS_WARP_ROLLOUT:-step}" | tee -a "$OUT/repeat.txt"
-    RDETS=$RDETS RUNROLL=${RUNROLL:-8} python3 - <<'PY' 2>&1 | tee -a "$OUT/repeat.txt"
+    RDETS=$RDETS RUNROLL=${RUNROLL:-0} python3 - <<'PY' 2>&1 | tee -a "$OUT/repeat.txt"
 import json, os, jax, numpy as np
 from nsmbs_jax.runs import checkpoint
 def first_diff(x, y):

@@ -57,6 +57,7 @@ def test_step_io_copies_change_no_result(monkeypatch):
     ctrl, _ = ev._controls(jnp.asarray(fixture_genomes("kuka_iiwa14/cube")))
     ctrl = ctrl[:, :30]
     build = warp_backend.make_batch_rollout.__wrapped__  # not the cached one: the variant is read at build time
+    monkeypatch.setenv("NSMBS_WARP_ROLLOUT", "step")  # these knobs are the step scan's
     monkeypatch.delenv("NSMBS_WARP_STEP_IO", raising=False)
     copied = jax.jit(build(ev.scene, 2))(ctrl)
     monkeypatch.setenv("NSMBS_WARP_STEP_IO", "none")
@@ -131,25 +132,31 @@ def test_determinism_from_the_environment(monkeypatch):
 
 
 def test_deterministic_warp_gives_the_same_episodes(monkeypatch):
-    """With every determinism part on, the model carries the bits and the episodes are the default's
-    (sorting contacts may change the order of float sums, so within float32 noise)."""
+    """With every determinism part on, both rollouts' models carry the bits and the episodes are the
+    default's (sorting contacts may change the order of float sums, so within float32 noise)."""
     from nsmbs_jax.scenes import awake
     ev = evaluator("kuka_iiwa14", "cube", "native")
     ctrl, _ = ev._controls(jnp.asarray(fixture_genomes("kuka_iiwa14/cube")))
     ctrl = ctrl[:, :80]
+    monkeypatch.delenv("NSMBS_WARP_ROLLOUT", raising=False)
     a = jax.jit(warp_backend.make_batch_rollout(ev.scene, 2))(ctrl)
     monkeypatch.setenv("NSMBS_WARP_DETERMINISTIC", "all")
     m = awake(sensors.sensor_model(ev.scene))  # as put_scene runs it
     assert int(warp_backend.put_model(m).opt._impl.deterministic) == warp_backend.determinism() == 7
-    monkeypatch.setattr(warp_backend, "put_scene", warp_backend.put_scene.__wrapped__)  # not the cached model
-    b = jax.jit(warp_backend.make_batch_rollout.__wrapped__(ev.scene, 2))(ctrl)
+    monkeypatch.setattr(warp_backend, "_episode_rollout", warp_backend._episode_rollout.__wrapped__)  # a new runner
+    made = []
+    real = warp_backend._episode_rollout
+    monkeypatch.setattr(warp_backend, "_episode_rollout", lambda *a: made.append(real(*a)) or made[-1])
+    b = jax.block_until_ready(jax.jit(warp_backend.make_batch_rollout.__wrapped__(ev.scene, 2))(ctrl))
+    ran = [r.runner for r in made if r.runner.ready]  # made when first run
+    assert ran and all(int(x.mw.opt.deterministic) == 7 for x in ran)
     assert np.asarray(b.finite).all()
     for k, x, y in zip(a._fields, a, b):
         np.testing.assert_allclose(np.asarray(y, float), np.asarray(x, float), rtol=1e-4, atol=1e-5, err_msg=k)
 
 
 def test_episode_rollout_gives_the_step_records(monkeypatch):
-    """NSMBS_WARP_ROLLOUT=episode (the whole episode in one FFI call) gives the step rollout's records
+    """NSMBS_WARP_ROLLOUT=episode (the default: the whole episode in one FFI call) gives the step rollout's records
     bit for bit on Warp's CPU device, again on a second call (its kept buffers are reset), and flags a
     starved contact pool as the step rollout does; a mode that is not one is a one-line error."""
     from nsmbs_jax.errors import InputError
@@ -157,8 +164,9 @@ def test_episode_rollout_gives_the_step_records(monkeypatch):
     ctrl, _ = ev._controls(jnp.asarray(fixture_genomes("kuka_iiwa14/cube")))
     ctrl = ctrl[:, :60]
     monkeypatch.delenv("NSMBS_WARP_ROLLOUT", raising=False)
-    assert warp_backend.rollout_mode() == "step"
-    a = jax.jit(warp_backend.make_batch_rollout(ev.scene, 2))(ctrl)
+    assert warp_backend.rollout_mode() == "episode"
+    monkeypatch.setenv("NSMBS_WARP_ROLLOUT", "step")
+    a = jax.jit(warp_backend.make_batch_rollout.__wrapped__(ev.scene, 2))(ctrl)
     monkeypatch.setenv("NSMBS_WARP_ROLLOUT", "episode")
     f = jax.jit(warp_backend.make_batch_rollout.__wrapped__(ev.scene, 2))
     b, c = f(ctrl), f(ctrl)
@@ -186,6 +194,7 @@ def test_solver_iteration_cap_is_not_an_overflow(monkeypatch):
     m.opt.tolerance = 0.0
     mx = warp_backend.put_model(m)
     monkeypatch.setattr(warp_backend, "put_scene", lambda s: (m, mx))
+    monkeypatch.setenv("NSMBS_WARP_ROLLOUT", "step")  # the step scan reads put_scene's model (the episode rollout shares not_an_overflow)
     k = scene.contact_budget
     d = mjx.make_data(m, impl="warp", naconmax=2 * k, njmax=warp_backend.constraint_budget(m, k))
     d = d.replace(qpos=jnp.asarray(scene.initial_qpos(), jnp.float32))
@@ -193,7 +202,7 @@ def test_solver_iteration_cap_is_not_an_overflow(monkeypatch):
     assert bits & warp_backend.not_an_overflow(), "the capped solver set no iteration bit"
     assert not bits & ~warp_backend.not_an_overflow()
     ctrl = jnp.tile(jnp.asarray(scene.ctrl_open, jnp.float32), (2, 5, 1))
-    rec = jax.jit(warp_backend.make_batch_rollout(scene, 2))(ctrl)
+    rec = jax.jit(warp_backend.make_batch_rollout.__wrapped__(scene, 2))(ctrl)
     assert np.asarray(rec.finite).all()
 
 
@@ -233,11 +242,14 @@ def test_graph_mode_from_the_environment(monkeypatch):
         warp_backend.graph_mode()
 
 
-def test_graph_cache_sizes_reads_mjx_registry():
-    """The benchmark's recapture diagnostic finds MJX's FFI calls (so it is not silently empty) and, on
-    the CPU, no captured graphs."""
-    ev = evaluator("kuka_iiwa14", "cube", "warp")
-    assert bool(ev(fixture_genomes("kuka_iiwa14/cube")).success[0])
+def test_graph_cache_sizes_reads_mjx_registry(monkeypatch):
+    """The benchmark's recapture diagnostic finds MJX's FFI calls of the step scan (so it is not silently
+    empty) and, on the CPU, no captured graphs."""
+    monkeypatch.setenv("NSMBS_WARP_ROLLOUT", "step")
+    ev = evaluator("kuka_iiwa14", "cube", "native")
+    ctrl, _ = ev._controls(jnp.asarray(fixture_genomes("kuka_iiwa14/cube")))
+    rec = jax.jit(warp_backend.make_batch_rollout.__wrapped__(ev.scene, 2))(ctrl[:, :20])
+    assert np.asarray(rec.finite).all()
     sizes = warp_backend.graph_cache_sizes()
     assert sizes and all(s == 0 for s in sizes)
 

@@ -1,7 +1,9 @@
-"""``warp`` backend: MJX's MuJoCo Warp implementation (``mjx.put_model(..., impl="warp")``), jittable.
+"""``warp`` backend: MuJoCo Warp's CUDA (or CPU) kernels called from JAX through XLA's FFI, jittable.
 
-The same ``jax.lax.scan`` over steps and ``vmap`` over episodes as the ``mjx`` backend, but every
-step runs MuJoCo Warp's CUDA (or CPU) kernels, called from JAX through XLA's FFI. It runs the
+By default (:func:`rollout_mode`) a batch of episodes is one FFI call that runs every step
+(``rollout.warp_episode``); ``NSMBS_WARP_ROLLOUT=step`` runs MJX's MuJoCo Warp implementation
+(``mjx.put_model(..., impl="warp")``) in the ``mjx`` backend's ``jax.lax.scan`` over steps and
+``vmap`` over episodes, one FFI call a step. Both give the same records. It runs the
 scene with the record's sensors (``rollout.sensors.sensor_model``), so its record comes from the
 same contact, frame and actuator-force sensors as the native backend's, parsed by the same code.
 
@@ -221,10 +223,12 @@ ROLLOUT_MODES = ("step", "episode")
 
 
 def rollout_mode() -> str:
-    """How a batch of episodes reaches MuJoCo Warp: ``step`` (the default: ``mjx.step`` in a
-    ``jax.lax.scan``, one FFI call a step) or ``episode`` (``rollout.warp_episode``: the whole episode
-    in one FFI call, one captured graph replayed per step). ``NSMBS_WARP_ROLLOUT`` picks it."""
-    mode = os.environ.get("NSMBS_WARP_ROLLOUT", "step").strip().lower()
+    """How a batch of episodes reaches MuJoCo Warp: ``episode`` (the default, ``rollout.warp_episode``:
+    the whole episode in one FFI call, one captured graph replayed per step) or ``step`` (``mjx.step``
+    in a ``jax.lax.scan``, one FFI call a step). ``NSMBS_WARP_ROLLOUT`` picks it. Both give the same
+    records; on an H200 the 10-seed generation's 500 episodes took 0.781 s by episode and 0.829 s by
+    step (benchmarks/RESULTS.md, session 32)."""
+    mode = os.environ.get("NSMBS_WARP_ROLLOUT", "episode").strip().lower()
     if mode not in ROLLOUT_MODES:
         from ..errors import InputError
         raise InputError(f"NSMBS_WARP_ROLLOUT={mode} is not one of {', '.join(ROLLOUT_MODES)}")

@@ -18,7 +18,7 @@ Buffers it keeps, not XLA's, are what the graph reads and writes, so the graph i
 rollout (on the first call) whatever addresses XLA gives later calls. On Warp's CPU device there is no
 graph: each step's kernels are launched one by one. The model, sensors, contact and constraint
 budgets, overflow bits and determinism (``NSMBS_WARP_DETERMINISTIC``) are the step rollout's, so the
-two give the same records (``tests/test_warp_backend.py``). Opt in with ``NSMBS_WARP_ROLLOUT=episode``.
+two give the same records (``tests/test_warp_backend.py``). It is the default; ``NSMBS_WARP_ROLLOUT=step`` picks the scan.
 
 No ``from __future__ import annotations``: Warp reads the kernels' and the FFI function's annotations as types.
 """
