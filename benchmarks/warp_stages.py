@@ -32,7 +32,7 @@ from nsmbs_jax.bench import alternating
 from nsmbs_jax.evaluate import make_evaluator
 from nsmbs_jax.scenes.compose import SLEEP_FLAG, awake
 from nsmbs_jax.rollout.warp_backend import constraint_budget
-from nsmbs_jax.rollout.warp_raw import set_ctrl
+from nsmbs_jax.rollout.warp_episode import this_step_ctrl
 
 
 @wp.kernel
@@ -128,7 +128,7 @@ class World:
         self.counts = {"contacts": con / settle, "constraint_rows": efc / settle, "solver_iterations": it / settle}
 
     def step(self):
-        wp.launch(set_ctrl, dim=(self.B, self.nu), inputs=[self.u, self.t], outputs=[self.d.ctrl])
+        wp.launch(this_step_ctrl, dim=(self.B, self.nu), inputs=[self.u, self.t], outputs=[self.d.ctrl])
         mjw.step(self.mw, self.d)
         wp.launch(tick, dim=1, inputs=[self.t, self.N])
 

@@ -37,8 +37,8 @@ from .warp_backend import constraint_budget, determinism, not_an_overflow
 
 
 @wp.kernel
-def _this_step_ctrl(u: wp.array3d(dtype=float), t: wp.array(dtype=int), ctrl: wp.array2d(dtype=float)):
-    """ctrl[w] = u[w, t]: this step's controls, the step index read on the device."""
+def this_step_ctrl(u: wp.array3d(dtype=float), t: wp.array(dtype=int), ctrl: wp.array2d(dtype=float)):
+    """ctrl[w] = u[w, t]: this step's controls, the step index read on the device (so a graph can replay it)."""
     w, j = wp.tid()
     ctrl[w, j] = u[w, t[0], j]
 
@@ -56,7 +56,8 @@ def _keep_step(sd: wp.array2d(dtype=float), overflow: wp.array(dtype=int), real:
 
 
 @wp.kernel
-def _tick(t: wp.array(dtype=int)):
+def tick(t: wp.array(dtype=int)):
+    """t += 1: the next step's index."""
     t[0] = t[0] + 1
 
 
@@ -90,11 +91,11 @@ class _Episodes:
 
     def _step(self):
         B, m, d = self.B, self.m, self.d
-        wp.launch(_this_step_ctrl, dim=(B, m.nu), inputs=[self.u, self.t], outputs=[d.ctrl])
+        wp.launch(this_step_ctrl, dim=(B, m.nu), inputs=[self.u, self.t], outputs=[d.ctrl])
         mjw.step(self.mw, d)
         wp.launch(_keep_step, dim=(B, m.nsensordata), inputs=[d.sensordata, d.overflow, self.real, self.t],
                   outputs=[self.rows, self.bad])
-        wp.launch(_tick, dim=1, inputs=[self.t])
+        wp.launch(tick, dim=1, inputs=[self.t])
 
     def _reset(self):
         mjw.reset_data(self.mw, self.d)

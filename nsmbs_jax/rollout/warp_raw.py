@@ -1,7 +1,8 @@
 """Raw MuJoCo Warp, nothing of ours: the ceiling that ``nsmbs bench`` compares the ``warp`` backend with.
 
-Imported only by the benchmark (it needs warp-lang). No ``from __future__ import annotations``
-here: Warp reads the kernels' annotations as types.
+Imported only by the benchmark (it needs warp-lang). Its two small kernels (this step's controls,
+the step counter) are the episode rollout's (``rollout.warp_episode``), so the ceiling and the
+default rollout feed MuJoCo Warp the same way.
 """
 import mujoco.mjx.third_party.mujoco_warp as mjw
 import numpy as np
@@ -9,18 +10,7 @@ import warp as wp
 
 from ..scenes import awake
 from .warp_backend import constraint_budget, determinism
-
-
-@wp.kernel
-def set_ctrl(u: wp.array3d(dtype=float), t: wp.array(dtype=int), ctrl: wp.array2d(dtype=float)):
-    """ctrl[w] = u[w, t]: this step's controls, the step index read on the device (so a graph can replay it)."""
-    w, j = wp.tid()
-    ctrl[w, j] = u[w, t[0], j]
-
-
-@wp.kernel
-def tick(t: wp.array(dtype=int)):
-    t[0] = t[0] + 1
+from .warp_episode import this_step_ctrl, tick
 
 
 def raw_warp(scene, ctrl):
@@ -40,7 +30,7 @@ def raw_warp(scene, ctrl):
     t = wp.zeros(1, dtype=int)
 
     def one():
-        wp.launch(set_ctrl, dim=(B, nu), inputs=[u, t], outputs=[d.ctrl])
+        wp.launch(this_step_ctrl, dim=(B, nu), inputs=[u, t], outputs=[d.ctrl])
         mjw.step(mw, d)
         wp.launch(tick, dim=1, inputs=[t])
     one()  # compiles the kernels
