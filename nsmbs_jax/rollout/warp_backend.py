@@ -135,6 +135,16 @@ def determinism() -> int:
     return int(sum(int(getattr(t, p.upper())) for p in parts))
 
 
+def opt_overrides() -> dict:
+    """MuJoCo Warp option fields both rollouts set: its in-kernel overflow prints off (unless
+    ``NSMBS_WARP_VERBOSE``) and :func:`determinism` where it is not ``none``."""
+    o = {} if os.environ.get("NSMBS_WARP_VERBOSE") else {"warn_overflow": 0}
+    det = determinism()
+    if det:
+        o["deterministic"] = det
+    return o
+
+
 def graph_cache_sizes() -> list[int]:
     """CUDA graphs cached by each of MJX's MuJoCo Warp FFI calls made so far in this process (all 0 on
     the CPU). In the ``WARP`` graph mode a call keeps at most 32, keyed by its buffers' addresses, so a
@@ -156,13 +166,7 @@ def put_model(m):
     from mujoco import mjx
     with jax.ensure_compile_time_eval():
         mx = mjx.put_model(m, impl="warp", graph_mode=graph_mode())
-    impl = mx.opt._impl
-    if not os.environ.get("NSMBS_WARP_VERBOSE"):
-        impl = impl.replace(warn_overflow=0)
-    det = determinism()
-    if det:
-        impl = impl.replace(deterministic=det)
-    mx = mx.replace(opt=mx.opt.replace(_impl=impl))
+    mx = mx.replace(opt=mx.opt.replace(_impl=mx.opt._impl.replace(**opt_overrides())))
     import mujoco
     sleeping = bool(m.opt.enableflags & mujoco.mjtEnableBit.mjENBL_SLEEP)
     return mx.replace(_impl=fit_sensor_type_masks(mx._impl, sleeping=sleeping))

@@ -22,7 +22,6 @@ two give the same records (``tests/test_warp_backend.py``). It is the default; `
 
 No ``from __future__ import annotations``: Warp reads the kernels' and the FFI function's annotations as types.
 """
-import os
 import threading
 
 import jax.numpy as jnp
@@ -33,7 +32,7 @@ import warp as wp
 from ..scenes import awake
 from . import sensors
 from .record import Record
-from .warp_backend import constraint_budget, determinism, not_an_overflow
+from .warp_backend import constraint_budget, not_an_overflow, opt_overrides
 
 
 @wp.kernel
@@ -73,11 +72,9 @@ class _Episodes:
 
     def _make(self):
         m, B, N = self.m, self.B, self.N
-        mw = mjw.put_model(m)
-        if not os.environ.get("NSMBS_WARP_VERBOSE"):
-            mw.opt.warn_overflow = 0
-        mw.opt.deterministic = determinism()
-        self.mw = mw
+        self.mw = mw = mjw.put_model(m)
+        for k, v in opt_overrides().items():
+            setattr(mw.opt, k, v)
         self.d = mjw.make_data(m, nworld=B, naconmax=self.contacts * B, njmax=constraint_budget(m, self.contacts))
         self.q0 = wp.array(np.tile(self.scene.initial_qpos(), (B, 1)).astype(np.float32))
         self.c0 = wp.array(np.tile(np.asarray(self.scene.ctrl_open, np.float32), (B, 1)))
