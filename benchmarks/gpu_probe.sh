@@ -45,6 +45,8 @@
 #             one process each): the 10-seed rollout and generation, then physics at $WBATCHES with raw
 #       detcost what MuJoCo Warp's determinism costs (NSMBS_WARP_DETERMINISTIC in $DETS, default none all
 #             none all, one process each): the 10-seed generation, then physics at $WBATCHES with raw
+#       sweep the 10-seed, 1000-generation nsmbs run, resumed call after call (each stops it after $SWEEP_TIMEOUT s)
+#       gsteps the episode rollout's steps a graph (NSMBS_WARP_GRAPH_STEPS in $GSTEPS): the 500 episodes alone
 #       setup only the installs (and keeping .wpa's part for the next call)
 # Each part has its own timeout (env *_TIMEOUT) so that a call ends inside the device's 600 s.
 set -u
@@ -263,9 +265,36 @@ PY
         --json "$OUT/detcost_physics_$det.json" 2>&1 | quiet 4
     done
     ;;
+  sweep)
+    # the 10-seed, 1000-generation sweep through nsmbs run, over as many calls as it takes on one warm
+    # machine: the first call starts /tmp/sweep, each call stops it at a chunk's end after
+    # $SWEEP_TIMEOUT s (SIGTERM: it checkpoints and writes its timing line), the next call resumes it
+    if [ -f /tmp/sweep/config.json ]; then cmd="python3 -m nsmbs_jax.cli resume /tmp/sweep --quiet"
+    else cmd="python3 -m nsmbs_jax.cli run --robot kuka_iiwa14 --object cube --backend ${SWEEP_BACKEND:-warp} --seeds 10 --generations ${SWEEP_GENS:-1000} --out /tmp/sweep --quiet"; fi
+    echo "$cmd" | tee -a "$OUT/sweep.log"
+    ( time timeout ${SWEEP_TIMEOUT:-540} $cmd ) 2>&1 | grep -v -i "warning" | tail -6 | tee -a "$OUT/sweep.log"
+    cp /tmp/sweep/timing.jsonl /tmp/sweep/config.json "$OUT/" 2>/dev/null; cp /tmp/sweep/summary.json "$OUT/" 2>/dev/null
+    python3 - <<'PY' 2>&1 | tee -a "$OUT/sweep.log"
+import json
+t = [json.loads(l) for l in open("/tmp/sweep/timing.jsonl")]
+wall = sum(x["startup_s"] + x["search_s"] for x in t)
+gens = sum(sum(n for n, _ in x["chunk_seconds"]) for x in t)
+print(f"{len(t)} calls, generations {t[0]['from_generation']} to {t[-1]['to_generation']} ({gens} in chunks), {wall:.1f} s of startup and search together"
+      f" ({wall / max(gens, 1):.3f} s a generation; 1000 at that rate: {wall / max(gens, 1) * 1000 / 60:.1f} min)")
+PY
+    keep_kernels
+    ;;
+  gsteps)
+    # the episode rollout's steps a graph (NSMBS_WARP_GRAPH_STEPS in $GSTEPS, one process each, in that
+    # order): the 10-seed generation's 500 episodes alone
+    for k in ${GSTEPS:-8 1 8 1}; do
+      NSMBS_WARP_GRAPH_STEPS=$k timeout ${GS_TIMEOUT:-90} python3 benchmarks/search_split.py --backend warp \
+        --seeds 10 --repeats ${REPEATS:-3} --only rollout 2>&1 | grep '^{\|rror' | tee -a "$OUT/gsteps.jsonl"
+    done
+    ;;
   setup)
     ;;
   *)
-    echo "unknown mode $1 (mjx, warp, wphys, wgraph, wcause, split, cli, chunks, stages, unroll, cputhreads, mjxbudget, repeat, episode, detcost, setup)"; exit 2
+    echo "unknown mode $1 (mjx, warp, wphys, wgraph, wcause, split, cli, chunks, stages, unroll, cputhreads, mjxbudget, repeat, episode, detcost, sweep, gsteps, setup)"; exit 2
     ;;
 esac

@@ -32,7 +32,13 @@ from nsmbs_jax.bench import alternating
 from nsmbs_jax.evaluate import make_evaluator
 from nsmbs_jax.scenes.compose import SLEEP_FLAG, awake
 from nsmbs_jax.rollout.warp_backend import constraint_budget
-from nsmbs_jax.rollout.warp_episode import this_step_ctrl
+
+
+@wp.kernel
+def this_step_ctrl(u: wp.array3d(dtype=float), t: wp.array(dtype=int), ctrl: wp.array2d(dtype=float)):
+    """ctrl[w] = u[w, t]: this step's controls, the step index read on the device (so a graph can replay it)."""
+    w, j = wp.tid()
+    ctrl[w, j] = u[w, t[0], j]
 
 
 @wp.kernel

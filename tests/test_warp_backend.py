@@ -182,6 +182,32 @@ def test_episode_rollout_gives_the_step_records(monkeypatch):
         warp_backend.rollout_mode()
 
 
+def test_steps_per_graph_change_no_value(monkeypatch):
+    """The episode rollout runs its steps in chunks of NSMBS_WARP_GRAPH_STEPS (a CUDA graph each on a
+    GPU): one step a chunk, chunks with a remainder (60 = 7 x 8 + 4, the default) and one chunk longer
+    than the episode give the same records, bit for bit; a count that is not one is a one-line error."""
+    from nsmbs_jax.errors import InputError
+    from nsmbs_jax.rollout.warp_episode import StepChunks
+    ev = evaluator("kuka_iiwa14", "cube", "native")
+    ctrl, _ = ev._controls(jnp.asarray(fixture_genomes("kuka_iiwa14/cube")))
+    ctrl = ctrl[:, :60]
+    monkeypatch.delenv("NSMBS_WARP_ROLLOUT", raising=False)
+    monkeypatch.setattr(warp_backend, "_episode_rollout", warp_backend._episode_rollout.__wrapped__)  # a new runner each
+    runs = {}
+    for k in ("8", "1", "64"):
+        monkeypatch.setenv("NSMBS_WARP_GRAPH_STEPS", k)
+        runs[k] = jax.jit(warp_backend.make_batch_rollout.__wrapped__(ev.scene, 2))(ctrl)
+    for k in ("1", "64"):
+        for f, x, y in zip(runs["8"]._fields, runs["8"], runs[k]):
+            np.testing.assert_array_equal(np.asarray(y), np.asarray(x), err_msg=f"{f} at {k} steps a graph")
+    assert StepChunks(None, None, 60, 8).sizes() == [8] * 7 + [4]
+    assert StepChunks(None, None, 60, 64).sizes() == [60]
+    for bad in ("0", "eight", "257"):
+        monkeypatch.setenv("NSMBS_WARP_GRAPH_STEPS", bad)
+        with pytest.raises(InputError, match=f"NSMBS_WARP_GRAPH_STEPS={bad} is not a whole number"):
+            warp_backend.graph_steps()
+
+
 def test_solver_iteration_cap_is_not_an_overflow(monkeypatch):
     """A solver capped at one iteration with zero tolerance sets MuJoCo Warp's ITERATIONS bit on
     every step with contacts; MuJoCo's C solver just stops there too, so the episode must stay

@@ -106,6 +106,22 @@ def scan_unroll() -> int:
     return k
 
 
+def graph_steps() -> int:
+    """Steps in one captured CUDA graph of the episode rollout (``NSMBS_WARP_GRAPH_STEPS``, default 8;
+    ``rollout.warp_episode.StepChunks``). A graph launch costs a few microseconds on the host and on the
+    device; ``k`` steps a graph pay it once, and the graphs are captured once per rollout, so a larger
+    ``k`` costs only the capture (about 100 kernels a step). No value depends on it."""
+    raw = os.environ.get("NSMBS_WARP_GRAPH_STEPS", "8")
+    try:
+        k = int(raw)
+    except ValueError:
+        k = 0
+    if not 1 <= k <= 256:
+        from ..errors import InputError
+        raise InputError(f"NSMBS_WARP_GRAPH_STEPS={raw} is not a whole number of steps from 1 to 256")
+    return k
+
+
 #: parts of MuJoCo Warp's determinism (``opt.deterministic``, mujoco-mjx >= 4.2) that ``NSMBS_WARP_DETERMINISTIC`` names
 DETERMINISM_PARTS = ("contacts", "constraint", "atomics")
 

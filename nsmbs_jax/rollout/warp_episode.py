@@ -8,15 +8,17 @@ condition, the FFI call's dispatch, the slices of the stacked controls and outpu
 ``rollout.warp_raw``:
 
 - it copies the call's controls ``[B, N, nu]`` into buffers it keeps, resets its MuJoCo Warp data to
-  the scene's start state (``Scene.initial_qpos``, ``Scene.ctrl_open``);
-- it replays one captured CUDA graph per step: this step's controls (the step index is read on the
-  device), ``mujoco_warp.step``, then the step's sensor row and overflow flag written into kept
-  outputs ``[B, N, ...]``;
+  the scene's start state (``Scene.initial_qpos``) and sets step 0's controls;
+- it runs the steps in chunks of :func:`~nsmbs_jax.rollout.warp_backend.graph_steps` steps
+  (``NSMBS_WARP_GRAPH_STEPS``), each chunk one captured CUDA graph, replayed: for each step
+  ``mujoco_warp.step`` and then one kernel that writes the step's sensor row and overflow flag into
+  kept outputs ``[B, N, ...]`` and sets the next step's controls (the step index is read on the
+  device, and the chunk's last kernel moves it on), so a step adds one kernel to MuJoCo Warp's;
 - it copies those outputs into the call's output buffers.
 
-Buffers it keeps, not XLA's, are what the graph reads and writes, so the graph is captured once per
+Buffers it keeps, not XLA's, are what the graphs read and write, so they are captured once per
 rollout (on the first call) whatever addresses XLA gives later calls. On Warp's CPU device there is no
-graph: each step's kernels are launched one by one. The model, sensors, contact and constraint
+graph: the same kernels are launched one by one. The model, sensors, contact and constraint
 budgets, overflow bits and determinism (``NSMBS_WARP_DETERMINISTIC``) are the step rollout's, so the
 two give the same records (``tests/test_warp_backend.py``). It is the default; ``NSMBS_WARP_ROLLOUT=step`` picks the scan.
 
@@ -32,32 +34,90 @@ import warp as wp
 from ..scenes import awake
 from . import sensors
 from .record import Record
-from .warp_backend import constraint_budget, not_an_overflow, opt_overrides
+from .warp_backend import constraint_budget, graph_steps, not_an_overflow, opt_overrides
 
 
 @wp.kernel
-def this_step_ctrl(u: wp.array3d(dtype=float), t: wp.array(dtype=int), ctrl: wp.array2d(dtype=float)):
-    """ctrl[w] = u[w, t]: this step's controls, the step index read on the device (so a graph can replay it)."""
+def next_ctrl(u: wp.array3d(dtype=float), t: wp.array(dtype=int), k: int, ctrl: wp.array2d(dtype=float)):
+    """ctrl[w] = u[w, s + 1] after step s = t + k (the step counter ``t`` read on the device, so a graph
+    can replay it; nothing after the episode's last step). ``k = -1`` with ``t = 0`` sets step 0's."""
     w, j = wp.tid()
-    ctrl[w, j] = u[w, t[0], j]
+    s = t[0] + k + 1
+    if s < u.shape[1]:
+        ctrl[w, j] = u[w, s, j]
 
 
 @wp.kernel
-def _keep_step(sd: wp.array2d(dtype=float), overflow: wp.array(dtype=int), real: int, t: wp.array(dtype=int),
-               rows: wp.array3d(dtype=float), bad: wp.array2d(dtype=int)):
-    """rows[w, t] = the step's sensor row; bad[w, t] = 1 where the world overflowed a budget (``real``
-    holds the overflow bits that count)."""
+def advance(t: wp.array(dtype=int), n: int):
+    """The step counter moves on by the ``n`` steps a chunk ran."""
+    t[0] = t[0] + n
+
+
+@wp.kernel
+def _keep_step(sd: wp.array2d(dtype=float), overflow: wp.array(dtype=int), real: int, t: wp.array(dtype=int), k: int,
+               u: wp.array3d(dtype=float), rows: wp.array3d(dtype=float), bad: wp.array2d(dtype=int),
+               ctrl: wp.array2d(dtype=float)):
+    """After step s = t + k: rows[w, s] = its sensor row, bad[w, s] = 1 where the world overflowed a budget
+    (``real`` holds the overflow bits that count), and the next step's controls, as :func:`next_ctrl`
+    (one launch for the three, over ``max(nsensordata, nu)`` lanes a world)."""
     w, j = wp.tid()
-    k = t[0]
-    rows[w, k, j] = sd[w, j]
+    s = t[0] + k
+    if j < sd.shape[1]:
+        rows[w, s, j] = sd[w, j]
     if j == 0:
-        bad[w, k] = wp.where((overflow[w] & real) != 0, 1, 0)
+        bad[w, s] = wp.where((overflow[w] & real) != 0, 1, 0)
+    if j < u.shape[2] and s + 1 < u.shape[1]:
+        ctrl[w, j] = u[w, s + 1, j]
 
 
-@wp.kernel
-def tick(t: wp.array(dtype=int)):
-    """t += 1: the next step's index."""
-    t[0] = t[0] + 1
+def start_episode(mw, d, q0, u, t):
+    """Every world of ``d`` back to the start state (``q0`` its joint positions), the step counter ``t`` to
+    0, and step 0's controls from ``u``."""
+    mjw.reset_data(mw, d)
+    wp.copy(d.qpos, q0)
+    t.zero_()
+    wp.launch(next_ctrl, dim=(u.shape[0], u.shape[2]), inputs=[u, t, -1], outputs=[d.ctrl])
+
+
+class StepChunks:
+    """Runs an episode's ``nstep`` steps as chunks of up to ``per`` steps (``warp_backend.graph_steps``).
+
+    ``body(k)`` launches the kernels of step ``t + k``, with ``t`` the step counter on the device; a
+    chunk of ``n`` steps is ``body(0) .. body(n - 1)`` and then :func:`advance` by ``n``. On a GPU each
+    chunk size (``per`` and the remainder) is one CUDA graph, captured by :meth:`capture` and replayed:
+    ``ceil(nstep / per)`` graph launches an episode. On the CPU the kernels are launched one by one,
+    the same kernels in the same order, so both give the same values."""
+
+    def __init__(self, body, t, nstep: int, per: int):
+        self.body, self.t, self.N, self.per = body, t, nstep, max(1, min(per, nstep))
+        self.graphs = None
+
+    def sizes(self) -> list[int]:
+        full, rest = divmod(self.N, self.per)
+        return [self.per] * full + ([rest] if rest else [])
+
+    def chunk(self, n: int):
+        for k in range(n):
+            self.body(k)
+        wp.launch(advance, dim=1, inputs=[self.t, n])
+
+    def capture(self):
+        """On a GPU, captures each chunk size's graph once. Call it after one chunk has run (a capture
+        cannot load kernels), with the data reset afterwards (capturing runs nothing)."""
+        if self.graphs is None and wp.get_device().is_cuda:
+            graphs = {}
+            for n in sorted(set(self.sizes())):
+                with wp.ScopedCapture() as cap:
+                    self.chunk(n)
+                graphs[n] = cap.graph
+            self.graphs = graphs
+
+    def run(self):
+        for n in self.sizes():
+            if self.graphs is not None:
+                wp.capture_launch(self.graphs[n])
+            else:
+                self.chunk(n)
 
 
 class _Episodes:
@@ -77,46 +137,36 @@ class _Episodes:
             setattr(mw.opt, k, v)
         self.d = mjw.make_data(m, nworld=B, naconmax=self.contacts * B, njmax=constraint_budget(m, self.contacts))
         self.q0 = wp.array(np.tile(self.scene.initial_qpos(), (B, 1)).astype(np.float32))
-        self.c0 = wp.array(np.tile(np.asarray(self.scene.ctrl_open, np.float32), (B, 1)))
         self.u = wp.zeros((B, N, m.nu), dtype=float)
         self.rows = wp.zeros((B, N, m.nsensordata), dtype=float)
         self.bad = wp.zeros((B, N), dtype=int)
         self.t = wp.zeros(1, dtype=int)
         self.real = int(~not_an_overflow())
-        self.graph = None
+        self.chunks = StepChunks(self._step, self.t, N, graph_steps())
+        self.warm = False
         self.ready = True
 
-    def _step(self):
+    def _step(self, k: int):
         B, m, d = self.B, self.m, self.d
-        wp.launch(this_step_ctrl, dim=(B, m.nu), inputs=[self.u, self.t], outputs=[d.ctrl])
         mjw.step(self.mw, d)
-        wp.launch(_keep_step, dim=(B, m.nsensordata), inputs=[d.sensordata, d.overflow, self.real, self.t],
-                  outputs=[self.rows, self.bad])
-        wp.launch(tick, dim=1, inputs=[self.t])
+        wp.launch(_keep_step, dim=(B, max(m.nsensordata, m.nu)),
+                  inputs=[d.sensordata, d.overflow, self.real, self.t, k, self.u], outputs=[self.rows, self.bad, d.ctrl])
 
     def _reset(self):
-        mjw.reset_data(self.mw, self.d)
-        wp.copy(self.d.qpos, self.q0)
-        wp.copy(self.d.ctrl, self.c0)
-        self.t.zero_()
+        start_episode(self.mw, self.d, self.q0, self.u, self.t)
 
     def __call__(self, ctrl, rows, bad):
         with self.lock:
             if not self.ready:
                 self._make()
             wp.copy(self.u, ctrl)
-            if self.graph is None and wp.get_device().is_cuda:
+            if not self.warm:
                 self._reset()
-                self._step()  # loads the kernels, which a capture cannot
-                with wp.ScopedCapture() as cap:
-                    self._step()
-                self.graph = cap.graph
+                self.chunks.chunk(1)  # loads the kernels, which a capture cannot
+                self.chunks.capture()
+                self.warm = True
             self._reset()
-            for _ in range(self.N):
-                if self.graph is not None:
-                    wp.capture_launch(self.graph)
-                else:
-                    self._step()
+            self.chunks.run()
             wp.copy(rows, self.rows)
             wp.copy(bad, self.bad)
 
