@@ -208,6 +208,36 @@ def test_steps_per_graph_change_no_value(monkeypatch):
             warp_backend.graph_steps()
 
 
+def test_episode_step_adds_one_kernel_to_mujoco_warp(monkeypatch):
+    """A step of the episode rollout is ``mujoco_warp.step`` and one kernel of ours (the sensor row, the
+    overflow flag and the next step's controls), and a chunk of k steps adds only the counter's move:
+    on a latency-bound GPU each launch costs a few microseconds of every step."""
+    import mujoco.mjx.third_party.mujoco_warp as mjw
+    import warp as wp
+
+    from nsmbs_jax.rollout.warp_episode import _Episodes
+    ev = evaluator("kuka_iiwa14", "cube", "native")
+    ctrl, _ = ev._controls(jnp.asarray(fixture_genomes("kuka_iiwa14/cube")))
+    r = _Episodes(ev.scene, 2, 20, ev.scene.contact_budget)
+    r._make()
+    wp.copy(r.u, wp.array(np.asarray(ctrl, np.float32)[:, :20]))
+    r._reset()
+    r.chunks.chunk(1)  # loads the kernels
+    n = [0]
+    for name in ("launch", "launch_tiled"):
+        real = getattr(wp, name)
+        monkeypatch.setattr(wp, name, lambda *a, _f=real, **k: n.__setitem__(0, n[0] + 1) or _f(*a, **k))
+
+    def launches(fn):
+        n[0] = 0
+        fn()
+        return n[0]
+    physics = launches(lambda: mjw.step(r.mw, r.d))
+    assert physics > 50  # the counter sees MuJoCo Warp's kernels
+    assert launches(lambda: r._step(0)) == physics + 1
+    assert launches(lambda: r.chunks.chunk(8)) == 8 * (physics + 1) + 1
+
+
 def test_solver_iteration_cap_is_not_an_overflow(monkeypatch):
     """A solver capped at one iteration with zero tolerance sets MuJoCo Warp's ITERATIONS bit on
     every step with contacts; MuJoCo's C solver just stops there too, so the episode must stay

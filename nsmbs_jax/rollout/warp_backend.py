@@ -244,7 +244,7 @@ ROLLOUT_MODES = ("step", "episode")
 
 def rollout_mode() -> str:
     """How a batch of episodes reaches MuJoCo Warp: ``episode`` (the default, ``rollout.warp_episode``:
-    the whole episode in one FFI call, one captured graph replayed per step) or ``step`` (``mjx.step``
+    the whole episode in one FFI call, captured graphs of ``NSMBS_WARP_GRAPH_STEPS`` steps replayed) or ``step`` (``mjx.step``
     in a ``jax.lax.scan``, one FFI call a step). ``NSMBS_WARP_ROLLOUT`` picks it. Both give the same
     records; on an H200 the 10-seed generation's 500 episodes took 0.781 s by episode and 0.829 s by
     step (benchmarks/RESULTS.md, session 32)."""
