@@ -89,21 +89,26 @@ def step_io() -> str:
     return io
 
 
+def _steps_from_env(name: str, default: int, most: int) -> int:
+    """The whole number of steps, 1 to ``most``, that the variable ``name`` gives (``default`` if unset)."""
+    raw = os.environ.get(name, str(default))
+    try:
+        k = int(raw)
+    except ValueError:
+        k = 0
+    if not 1 <= k <= most:
+        from ..errors import InputError
+        raise InputError(f"{name}={raw} is not a whole number of steps from 1 to {most}")
+    return k
+
+
 def scan_unroll() -> int:
     """Steps per iteration of the rollout's ``lax.scan`` (``NSMBS_WARP_UNROLL``, default 1). Unrolling
     changes no value; on a GPU each iteration of XLA's while loop may cost a host round trip for its
     condition, which ``k`` steps an iteration pay once. The ``k`` steps of an iteration hand MuJoCo
     Warp ``k`` sets of buffers, so MJX's graph cache (32 graphs per FFI callable, keyed by buffer
     addresses) holds ``k`` graphs instead of one: ``k`` is capped at 16 to stay well inside it."""
-    raw = os.environ.get("NSMBS_WARP_UNROLL", "1")
-    try:
-        k = int(raw)
-    except ValueError:
-        k = 0
-    if not 1 <= k <= 16:
-        from ..errors import InputError
-        raise InputError(f"NSMBS_WARP_UNROLL={raw} is not a whole number of steps from 1 to 16")
-    return k
+    return _steps_from_env("NSMBS_WARP_UNROLL", 1, 16)
 
 
 def graph_steps() -> int:
@@ -111,15 +116,7 @@ def graph_steps() -> int:
     ``rollout.warp_episode.StepChunks``). A graph launch costs a few microseconds on the host and on the
     device; ``k`` steps a graph pay it once, and the graphs are captured once per rollout, so a larger
     ``k`` costs only the capture (about 100 kernels a step). No value depends on it."""
-    raw = os.environ.get("NSMBS_WARP_GRAPH_STEPS", "8")
-    try:
-        k = int(raw)
-    except ValueError:
-        k = 0
-    if not 1 <= k <= 256:
-        from ..errors import InputError
-        raise InputError(f"NSMBS_WARP_GRAPH_STEPS={raw} is not a whole number of steps from 1 to 256")
-    return k
+    return _steps_from_env("NSMBS_WARP_GRAPH_STEPS", 8, 256)
 
 
 #: parts of MuJoCo Warp's determinism (``opt.deterministic``, mujoco-mjx >= 4.2) that ``NSMBS_WARP_DETERMINISTIC`` names
