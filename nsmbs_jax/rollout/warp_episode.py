@@ -37,14 +37,19 @@ from .record import Record
 from .warp_backend import constraint_budget, graph_steps, not_an_overflow, opt_overrides
 
 
+@wp.func
+def _set_next_ctrl(u: wp.array3d(dtype=float), s: int, w: int, j: int, ctrl: wp.array2d(dtype=float)):
+    """ctrl[w, j] = u[w, s + 1, j]: step s + 1's control, if the episode has that step."""
+    if s + 1 < u.shape[1]:
+        ctrl[w, j] = u[w, s + 1, j]
+
+
 @wp.kernel
 def next_ctrl(u: wp.array3d(dtype=float), t: wp.array(dtype=int), k: int, ctrl: wp.array2d(dtype=float)):
     """ctrl[w] = u[w, s + 1] after step s = t + k (the step counter ``t`` read on the device, so a graph
     can replay it; nothing after the episode's last step). ``k = -1`` with ``t = 0`` sets step 0's."""
     w, j = wp.tid()
-    s = t[0] + k + 1
-    if s < u.shape[1]:
-        ctrl[w, j] = u[w, s, j]
+    _set_next_ctrl(u, t[0] + k, w, j, ctrl)
 
 
 @wp.kernel
@@ -66,8 +71,8 @@ def _keep_step(sd: wp.array2d(dtype=float), overflow: wp.array(dtype=int), real:
         rows[w, s, j] = sd[w, j]
     if j == 0:
         bad[w, s] = wp.where((overflow[w] & real) != 0, 1, 0)
-    if j < u.shape[2] and s + 1 < u.shape[1]:
-        ctrl[w, j] = u[w, s + 1, j]
+    if j < u.shape[2]:
+        _set_next_ctrl(u, s, w, j, ctrl)
 
 
 def start_episode(mw, d, q0, u, t):
@@ -84,13 +89,14 @@ class StepChunks:
 
     ``body(k)`` launches the kernels of step ``t + k``, with ``t`` the step counter on the device; a
     chunk of ``n`` steps is ``body(0) .. body(n - 1)`` and then :func:`advance` by ``n``. On a GPU each
-    chunk size (``per`` and the remainder) is one CUDA graph, captured by :meth:`capture` and replayed:
+    chunk size (``per`` and the remainder) is one CUDA graph, captured by :meth:`prepare` and replayed:
     ``ceil(nstep / per)`` graph launches an episode. On the CPU the kernels are launched one by one,
     the same kernels in the same order, so both give the same values."""
 
     def __init__(self, body, t, nstep: int, per: int):
         self.body, self.t, self.N, self.per = body, t, nstep, max(1, min(per, nstep))
         self.graphs = None
+        self.ready = False
 
     def sizes(self) -> list[int]:
         full, rest = divmod(self.N, self.per)
@@ -101,16 +107,21 @@ class StepChunks:
             self.body(k)
         wp.launch(advance, dim=1, inputs=[self.t, n])
 
-    def capture(self):
-        """On a GPU, captures each chunk size's graph once. Call it after one chunk has run (a capture
-        cannot load kernels), with the data reset afterwards (capturing runs nothing)."""
-        if self.graphs is None and wp.get_device().is_cuda:
+    def prepare(self, reset):
+        """Once: ``reset()``, one chunk of one step (it loads the kernels, which a capture cannot), and on
+        a GPU each chunk size's graph captured. The caller resets again before it runs (capturing runs nothing)."""
+        if self.ready:
+            return
+        reset()
+        self.chunk(1)
+        if wp.get_device().is_cuda:
             graphs = {}
             for n in sorted(set(self.sizes())):
                 with wp.ScopedCapture() as cap:
                     self.chunk(n)
                 graphs[n] = cap.graph
             self.graphs = graphs
+        self.ready = True
 
     def run(self):
         for n in self.sizes():
@@ -143,7 +154,6 @@ class _Episodes:
         self.t = wp.zeros(1, dtype=int)
         self.real = int(~not_an_overflow())
         self.chunks = StepChunks(self._step, self.t, N, graph_steps())
-        self.warm = False
         self.ready = True
 
     def _step(self, k: int):
@@ -160,11 +170,7 @@ class _Episodes:
             if not self.ready:
                 self._make()
             wp.copy(self.u, ctrl)
-            if not self.warm:
-                self._reset()
-                self.chunks.chunk(1)  # loads the kernels, which a capture cannot
-                self.chunks.capture()
-                self.warm = True
+            self.chunks.prepare(self._reset)
             self._reset()
             self.chunks.run()
             wp.copy(rows, self.rows)

@@ -38,9 +38,7 @@ def raw_warp(scene, ctrl):
         start_episode(mw, d, q0, u, t)
 
     chunks = StepChunks(step, t, N, graph_steps())
-    reset()
-    chunks.chunk(1)  # compiles the kernels
-    chunks.capture()
+    chunks.prepare(reset)  # compiles the kernels, captures the graphs
 
     def run():
         reset()
