@@ -1,6 +1,7 @@
-"""Contacts and solver iterations of a run's population, generation by generation (MuJoCo C, CPU).
+"""Contacts and solver iterations of a run's population, generation by generation (CPU).
 
-    python benchmarks/contacts_over_run.py RUN_DIR [RUN_DIR ...] [--generations 0 100 200] [--per-seed 20] [--json out.json]
+    python benchmarks/contacts_over_run.py RUN_DIR [RUN_DIR ...] [--generations 0 100 200] [--per-seed 20]
+        [--engine c|warp] [--json out.json]
 
 A batched GPU step (MJX, MuJoCo Warp) costs what its busiest world costs: the constraint solver's
 loop runs until the last world of the batch converges, and arrays are sized for the most contacts.
@@ -17,8 +18,11 @@ reports per generation:
   - ``niter_batch_max_mean``: over steps, the mean of the most iterations any sampled world needs
     (what a batch of these worlds would wait for);
   - ``touching_share``: share of steps with any hand-object contact.
-The GPU solvers are not MuJoCo C's, so the iteration counts are a proxy. The trend between
-generations is what this measures.
+With ``--engine c`` (the default) the replay is MuJoCo C's, whose solver is not the GPU's, so its
+iteration counts are a proxy. ``--engine warp`` replays the sampled genomes as one batch of MuJoCo
+Warp worlds on Warp's CPU device, with the warp backend's own model, budgets and options
+(``rollout.warp_episode``), so its counts are the GPU solver's (float32, the same kernels; only
+their timing differs on a card).
 """
 from __future__ import annotations
 
@@ -51,11 +55,44 @@ def episode_profile(model, data, key, ctrl, scene):
     return ncon, nefc, niter, touch
 
 
+def warp_profile(scene, ctrl):
+    """The same per-step counts as :func:`episode_profile` for a batch ``ctrl [B, N, nu]``, stepped as
+    the warp backend's episode rollout steps it (its ``_Episodes`` data on Warp's CPU device, one step
+    a chunk so that every step's counts can be read). Returns four ``[B, N]`` arrays."""
+    import warp as wp
+
+    from nsmbs_jax.rollout.record import contact_flags
+    from nsmbs_jax.rollout.warp_episode import _Episodes
+    B, N, _ = ctrl.shape
+    ncon, nefc, niter, touch = (np.zeros((B, N), np.int32) for _ in range(4))
+    with wp.ScopedDevice("cpu"):
+        run = _Episodes(scene, B, N, scene.contact_budget)
+        run._make()
+        wp.copy(run.u, wp.array(np.asarray(ctrl, np.float32)))
+        run._reset()
+        d, c = run.d, run.d.contact
+        for t in range(N):
+            run.chunks.chunk(1)
+            n = int(d.nacon.numpy()[0])
+            world = c.worldid.numpy()[:n]
+            ncon[:, t] = np.bincount(world, minlength=B)
+            nefc[:, t], niter[:, t] = d.nefc.numpy(), d.solver_niter.numpy()
+            g = c.geom.numpy()[:n]
+            dist = c.dist.numpy()[:n]
+            for w in np.unique(world):
+                k = world == w
+                touch[w, t] = contact_flags(scene.geom_class, scene.geom_part, g[k, 0], g[k, 1], dist[k],
+                                            np.ones(int(k.sum()), bool))["touch"]
+    return ncon, nefc, niter, touch
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("run_dirs", nargs="+", metavar="RUN_DIR")
     p.add_argument("--generations", type=int, nargs="+", help="checkpointed generations (default: all that are kept)")
     p.add_argument("--per-seed", type=int, default=20, help="genomes of each seed's population to replay")
+    p.add_argument("--engine", choices=("c", "warp"), default="c",
+                   help="replay with MuJoCo C (default) or with MuJoCo Warp on Warp's CPU device (the GPU's solver)")
     p.add_argument("--json", help="write the rows here")
     a = p.parse_args(argv)
 
@@ -96,10 +133,13 @@ def main(argv=None):
         genomes = np.asarray(checkpoint.load(ck, g)["state"]["pop"]["genomes"])  # [runs, mu, G]
         pick = genomes[:, :a.per_seed].reshape(-1, genomes.shape[-1])
         ctrl, _ = ev.controls(np.clip(pick, -1, 1))
-        ctrl = np.asarray(ctrl, np.float64)
-        prof = [episode_profile(m, d, sc.start_key, c, sc) for c in ctrl]
-        ncon, nefc, niter, touch = (np.stack(x) for x in zip(*prof))  # [episodes, N]
+        if a.engine == "warp":
+            ncon, nefc, niter, touch = warp_profile(sc, np.asarray(ctrl))
+        else:
+            prof = [episode_profile(m, d, sc.start_key, c, sc) for c in np.asarray(ctrl, np.float64)]
+            ncon, nefc, niter, touch = (np.stack(x) for x in zip(*prof))  # [episodes, N]
         row = {"run": os.path.dirname(ck), "scene": f"{cfg.robot}/{cfg.object}", "generation": g, "episodes": len(ctrl),
+               "engine": a.engine,
                "solver": f"{cfg.iterations}/{cfg.ls_iterations}", "ncon_mean": float(ncon.mean()),
                "nefc_mean": float(nefc.mean()), "niter_mean": float(niter.mean()),
                "niter_batch_max_mean": float(niter.max(0).mean()), "ncon_batch_max_mean": float(ncon.max(0).mean()),

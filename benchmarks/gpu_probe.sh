@@ -281,6 +281,12 @@ wall = sum(x["startup_s"] + x["search_s"] for x in t)
 gens = sum(sum(n for n, _ in x["chunk_seconds"]) for x in t)
 print(f"{len(t)} calls, generations {t[0]['from_generation']} to {t[-1]['to_generation']} ({gens} in chunks), {wall:.1f} s of startup and search together"
       f" ({wall / max(gens, 1):.3f} s a generation; 1000 at that rate: {wall / max(gens, 1) * 1000 / 60:.1f} min)")
+g, bins = t[0]["from_generation"], {}
+for x in t:
+    for n, sec in x["chunk_seconds"]:
+        bins.setdefault(g // 100, []).append((n, sec)); g += n
+print("s a generation in the chunks, by hundreds of generations:",
+      ", ".join(f"{b * 100}+: {sum(s for _, s in v) / sum(n for n, _ in v):.3f}" for b, v in sorted(bins.items())))
 PY
     keep_kernels
     ;;

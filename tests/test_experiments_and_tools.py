@@ -229,3 +229,30 @@ def test_contacts_over_run_tiny(tmp_path):
     ctrl, _ = ev.controls(np.array([FIXTURES["kuka_iiwa14/cube"]["good"]], np.float32))
     ncon, nefc, niter, touch = episode_profile(m, mujoco.MjData(m), sc.start_key, np.asarray(ctrl[0], np.float64), sc)
     assert touch.mean() > 0.1 and not touch[0] and (ncon[touch > 0] > 0).all() and (nefc >= ncon).all()
+
+
+def test_contacts_over_run_warp_engine():
+    """``--engine warp`` counts with the warp backend's own MuJoCo Warp data on Warp's CPU device: on the
+    Kuka + cube fixtures it sees the C replay's contacts (the good grasp touches the cube from the same
+    step, for the same share of the episode; the near miss never does) and at least one solver iteration
+    wherever there are constraint rows."""
+    pytest.importorskip("warp", reason="needs warp-lang (in the test extra)")
+    sys.path.insert(0, os.path.join(ROOT, "benchmarks"))
+    from contacts_over_run import episode_profile, warp_profile
+    from helpers import FIXTURES
+    from nsmbs_jax.evaluate import make_evaluator
+    from nsmbs_jax.scenes import awake
+    import mujoco
+
+    ev = make_evaluator("kuka_iiwa14", "cube", "native", threads=1)
+    sc = ev.scene
+    m = awake(sc.model)
+    f = FIXTURES["kuka_iiwa14/cube"]
+    ctrl = np.asarray(ev.controls(np.array([f["good"], f["near_miss"]], np.float32))[0])
+    ncon, nefc, niter, touch = warp_profile(sc, ctrl)
+    assert ncon.shape == touch.shape == ctrl.shape[:2]
+    assert (nefc >= ncon).all() and (niter[nefc > 0] >= 1).all()
+    c_touch = episode_profile(m, mujoco.MjData(m), sc.start_key, ctrl[0].astype(np.float64), sc)[3]
+    assert touch[0].mean() > 0.1 and abs(touch[0].mean() - c_touch.mean()) < 0.02
+    assert abs(int(np.argmax(touch[0] > 0)) - int(np.argmax(c_touch > 0))) <= 5
+    assert not touch[1].any()
