@@ -67,9 +67,7 @@ def warp_profile(scene, ctrl):
     ncon, nefc, niter, touch = (np.zeros((B, N), np.int32) for _ in range(4))
     with wp.ScopedDevice("cpu"):
         run = _Episodes(scene, B, N, scene.contact_budget)
-        run._make()
-        wp.copy(run.u, wp.array(np.asarray(ctrl, np.float32)))
-        run._reset()
+        run.start(wp.array(np.asarray(ctrl, np.float32)))
         d, c = run.d, run.d.contact
         for t in range(N):
             run.chunks.chunk(1)

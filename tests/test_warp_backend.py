@@ -219,10 +219,7 @@ def test_episode_step_adds_one_kernel_to_mujoco_warp(monkeypatch):
     ev = evaluator("kuka_iiwa14", "cube", "native")
     ctrl, _ = ev._controls(jnp.asarray(fixture_genomes("kuka_iiwa14/cube")))
     r = _Episodes(ev.scene, 2, 20, ev.scene.contact_budget)
-    r._make()
-    wp.copy(r.u, wp.array(np.asarray(ctrl, np.float32)[:, :20]))
-    r._reset()
-    r.chunks.chunk(1)  # loads the kernels
+    r.start(wp.array(np.asarray(ctrl, np.float32)[:, :20]))  # also loads the kernels
     n = [0]
     for name in ("launch", "launch_tiled"):
         real = getattr(wp, name)

@@ -165,13 +165,19 @@ class _Episodes:
     def _reset(self):
         start_episode(self.mw, self.d, self.q0, self.u, self.t)
 
+    def start(self, ctrl):
+        """Ready to run the episodes of controls ``ctrl`` (a Warp array ``[B, N, nu]``): the data made and,
+        once, the kernels loaded and the graphs captured (:meth:`StepChunks.prepare`), the controls kept,
+        and every world at the start state with step 0's controls set."""
+        if not self.ready:
+            self._make()
+        wp.copy(self.u, ctrl)
+        self.chunks.prepare(self._reset)
+        self._reset()
+
     def __call__(self, ctrl, rows, bad):
         with self.lock:
-            if not self.ready:
-                self._make()
-            wp.copy(self.u, ctrl)
-            self.chunks.prepare(self._reset)
-            self._reset()
+            self.start(ctrl)
             self.chunks.run()
             wp.copy(rows, self.rows)
             wp.copy(bad, self.bad)
