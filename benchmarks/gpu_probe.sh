@@ -269,11 +269,18 @@ PY
     # the 10-seed, 1000-generation sweep through nsmbs run, over as many calls as it takes on one warm
     # machine: the first call starts /tmp/sweep, each call stops it at a chunk's end after
     # $SWEEP_TIMEOUT s (SIGTERM: it checkpoints and writes its timing line), the next call resumes it
+    # $OUT/sweep.tgz (the run folder with its latest checkpoint) comes back each call: put it in .swp/ and
+    # carry it, and a fresh machine resumes the run from there
+    if [ ! -f /tmp/sweep/config.json ] && [ -f .swp/sweep.tgz ]; then
+      mkdir -p /tmp/sweep && tar -xzf .swp/sweep.tgz -C /tmp/sweep && echo "resuming the carried .swp/sweep.tgz" | tee -a "$OUT/sweep.log"
+    fi
     if [ -f /tmp/sweep/config.json ]; then cmd="python3 -m nsmbs_jax.cli resume /tmp/sweep --quiet"
     else cmd="python3 -m nsmbs_jax.cli run --robot kuka_iiwa14 --object cube --backend ${SWEEP_BACKEND:-warp} --seeds 10 --generations ${SWEEP_GENS:-1000} --out /tmp/sweep --quiet"; fi
     echo "$cmd" | tee -a "$OUT/sweep.log"
     ( time timeout ${SWEEP_TIMEOUT:-540} $cmd ) 2>&1 | grep -v -i "warning" | tail -6 | tee -a "$OUT/sweep.log"
     cp /tmp/sweep/timing.jsonl /tmp/sweep/config.json "$OUT/" 2>/dev/null; cp /tmp/sweep/summary.json "$OUT/" 2>/dev/null
+    last=$(ls /tmp/sweep/checkpoints 2>/dev/null | sort | tail -1)
+    (cd /tmp/sweep && tar -czf "$OUT/sweep.tgz" $(ls -A | grep -v '^checkpoints$') ${last:+checkpoints/$last}) && ls -la "$OUT/sweep.tgz"
     python3 - <<'PY' 2>&1 | tee -a "$OUT/sweep.log"
 import json
 t = [json.loads(l) for l in open("/tmp/sweep/timing.jsonl")]
