@@ -47,6 +47,8 @@
 #             none all, one process each): the 10-seed generation, then physics at $WBATCHES with raw
 #       sweep the 10-seed, 1000-generation nsmbs run, resumed call after call (each stops it after $SWEEP_TIMEOUT s)
 #       gsteps the episode rollout's steps a graph (NSMBS_WARP_GRAPH_STEPS in $GSTEPS): the 500 episodes alone
+#       streams the episode rollout's worlds in NSMBS_WARP_STREAMS parts, a CUDA stream each (k in $WSTREAMS):
+#             the 500 episodes alone and the 10-seed generation, one process each
 #       setup only the installs (and keeping .wpa's part for the next call)
 # Each part has its own timeout (env *_TIMEOUT) so that a call ends inside the device's 600 s.
 set -u
@@ -276,7 +278,7 @@ PY
     fi
     if [ -f /tmp/sweep/config.json ]; then cmd="python3 -m nsmbs_jax.cli resume /tmp/sweep --quiet"
     else cmd="python3 -m nsmbs_jax.cli run --robot kuka_iiwa14 --object cube --backend ${SWEEP_BACKEND:-warp} --seeds 10 --generations ${SWEEP_GENS:-1000} --out /tmp/sweep --quiet"; fi
-    echo "$cmd" | tee -a "$OUT/sweep.log"
+    echo "$cmd" | tee -a "$OUT/sweep.log"; env | grep '^NSMBS_' | tee -a "$OUT/sweep.log"
     ( time timeout ${SWEEP_TIMEOUT:-540} $cmd ) 2>&1 | grep -v -i "warning" | tail -6 | tee -a "$OUT/sweep.log"
     cp /tmp/sweep/timing.jsonl /tmp/sweep/config.json "$OUT/" 2>/dev/null; cp /tmp/sweep/summary.json "$OUT/" 2>/dev/null
     last=$(ls /tmp/sweep/checkpoints 2>/dev/null | sort | tail -1)
@@ -305,9 +307,18 @@ PY
         --seeds 10 --repeats ${REPEATS:-3} --only rollout 2>&1 | grep '^{\|rror' | tee -a "$OUT/gsteps.jsonl"
     done
     ;;
+  streams)
+    # the episode rollout's worlds cut into NSMBS_WARP_STREAMS parts, a CUDA stream each (k in $WSTREAMS,
+    # one process each, in that order): the 10-seed generation's 500 episodes alone and one jitted generation
+    for k in ${WSTREAMS:-1 2 4 8 1 4}; do
+      NSMBS_WARP_STREAMS=$k timeout ${ST_TIMEOUT:-120} python3 benchmarks/search_split.py --backend warp \
+        --seeds 10 --repeats ${REPEATS:-3} --only rollout generation 2>&1 | grep '^{\|rror' | tee -a "$OUT/streams.jsonl"
+    done
+    keep_kernels
+    ;;
   setup)
     ;;
   *)
-    echo "unknown mode $1 (mjx, warp, wphys, wgraph, wcause, split, cli, chunks, stages, unroll, cputhreads, mjxbudget, repeat, episode, detcost, sweep, gsteps, setup)"; exit 2
+    echo "unknown mode $1 (mjx, warp, wphys, wgraph, wcause, split, cli, chunks, stages, unroll, cputhreads, mjxbudget, repeat, episode, detcost, sweep, gsteps, streams, setup)"; exit 2
     ;;
 esac

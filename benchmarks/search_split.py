@@ -23,6 +23,7 @@ from __future__ import annotations
 import argparse
 import functools
 import json
+import os
 import statistics
 import time
 
@@ -104,7 +105,8 @@ def main(argv=None):
            "ms_per_step_rollout": 1e3 * med["rollout"] / N if "rollout" in med else None,
            "pure_minus_parts_s": diff("pure", "controls", "rollout", "outcome"),
            "generation_rest_s": diff("generation", "pure", "ask_tell"),
-           "first_call_s": compile_s, "peak_bytes": _peak()} | _warp_graphs(a.backend)
+           "first_call_s": compile_s, "peak_bytes": _peak(),
+           "env": {k: v for k, v in sorted(os.environ.items()) if k.startswith("NSMBS_")}} | _warp_graphs(a.backend)
     print(json.dumps(row), flush=True)
     if a.trace:
         jax.profiler.start_trace(a.trace, create_perfetto_trace=True)

@@ -149,7 +149,7 @@ def test_deterministic_warp_gives_the_same_episodes(monkeypatch):
     monkeypatch.setattr(warp_backend, "_episode_rollout", lambda *a: made.append(real(*a)) or made[-1])
     b = jax.block_until_ready(jax.jit(warp_backend.make_batch_rollout.__wrapped__(ev.scene, 2))(ctrl))
     ran = [r.runner for r in made if r.runner.ready]  # made when first run
-    assert ran and all(int(x.mw.opt.deterministic) == 7 for x in ran)
+    assert ran and all(int(p.mw.opt.deterministic) == 7 for x in ran for p in x.parts)
     assert np.asarray(b.finite).all()
     for k, x, y in zip(a._fields, a, b):
         np.testing.assert_allclose(np.asarray(y, float), np.asarray(x, float), rtol=1e-4, atol=1e-5, err_msg=k)
@@ -206,6 +206,38 @@ def test_steps_per_graph_change_no_value(monkeypatch):
         monkeypatch.setenv("NSMBS_WARP_GRAPH_STEPS", bad)
         with pytest.raises(InputError, match=f"NSMBS_WARP_GRAPH_STEPS={bad} is not a whole number"):
             warp_backend.graph_steps()
+
+
+def test_world_streams_change_no_value(monkeypatch):
+    """NSMBS_WARP_STREAMS=k cuts a call's worlds into k parts (a CUDA stream each on a GPU; one after
+    another on Warp's CPU device): 3 worlds in 2 parts (2 + 1) and in 3 give each world the records of one
+    part, bit for bit, again on a second call; more parts than worlds is one part a world; a count that
+    is not one is a one-line error."""
+    from nsmbs_jax.errors import InputError
+    ev = evaluator("kuka_iiwa14", "cube", "native")
+    ctrl, _ = ev._controls(jnp.asarray(fixture_genomes("kuka_iiwa14/cube")))
+    still = jnp.broadcast_to(jnp.asarray(ev.scene.ctrl_open, ctrl.dtype), ctrl.shape[1:])[None]
+    ctrl = jnp.concatenate([ctrl, still])[:, :40]  # the good grasp, its near miss, an arm kept at the start
+    monkeypatch.delenv("NSMBS_WARP_ROLLOUT", raising=False)
+    monkeypatch.setattr(warp_backend, "_episode_rollout", warp_backend._episode_rollout.__wrapped__)  # a new runner each
+    runs = {}
+    for k in ("1", "2", "3", "5"):
+        monkeypatch.setenv("NSMBS_WARP_STREAMS", k)
+        f = jax.jit(warp_backend.make_batch_rollout.__wrapped__(ev.scene, 3))
+        runs[k] = (f(ctrl), f(ctrl))
+    one = runs["1"][0]
+    assert any(not np.array_equal(np.asarray(x)[0], np.asarray(x)[2]) for x in one)  # the worlds differ: a mix-up shows
+    for k in ("2", "3", "5"):
+        for call in runs[k]:
+            for f, x, y in zip(one._fields, one, call):
+                np.testing.assert_array_equal(np.asarray(y), np.asarray(x), err_msg=f"{f} in {k} streams")
+    from nsmbs_jax.rollout.warp_episode import _Streams
+    assert [p.B for p in _Streams(ev.scene, 500, 2, 4, 3).parts] == [167, 167, 166]
+    assert [p.B for p in _Streams(ev.scene, 2, 2, 4, 5).parts] == [1, 1]
+    for bad in ("0", "two", "17"):
+        monkeypatch.setenv("NSMBS_WARP_STREAMS", bad)
+        with pytest.raises(InputError, match=f"NSMBS_WARP_STREAMS={bad} is not a whole number of streams from 1 to 16"):
+            warp_backend.world_streams()
 
 
 def test_episode_step_adds_one_kernel_to_mujoco_warp(monkeypatch):

@@ -89,8 +89,8 @@ def step_io() -> str:
     return io
 
 
-def _steps_from_env(name: str, default: int, most: int) -> int:
-    """The whole number of steps, 1 to ``most``, that the variable ``name`` gives (``default`` if unset)."""
+def _steps_from_env(name: str, default: int, most: int, what: str = "steps") -> int:
+    """The whole number of ``what``, 1 to ``most``, that the variable ``name`` gives (``default`` if unset)."""
     raw = os.environ.get(name, str(default))
     try:
         k = int(raw)
@@ -98,7 +98,7 @@ def _steps_from_env(name: str, default: int, most: int) -> int:
         k = 0
     if not 1 <= k <= most:
         from ..errors import InputError
-        raise InputError(f"{name}={raw} is not a whole number of steps from 1 to {most}")
+        raise InputError(f"{name}={raw} is not a whole number of {what} from 1 to {most}")
     return k
 
 
@@ -117,6 +117,14 @@ def graph_steps() -> int:
     device; ``k`` steps a graph pay it once, and the graphs are captured once per rollout, so a larger
     ``k`` costs only the capture (about 100 kernels a step). No value depends on it."""
     return _steps_from_env("NSMBS_WARP_GRAPH_STEPS", 8, 256)
+
+
+def world_streams() -> int:
+    """Parts, each on a CUDA stream of its own, that the episode rollout cuts a call's worlds into
+    (``NSMBS_WARP_STREAMS``, default 1; ``rollout.warp_episode._Streams``). At a few hundred worlds a
+    step is latency-bound: a chain of about 100 kernels, each too short to fill the card, so ``k``
+    shorter chains side by side may take little longer than one. No value depends on it."""
+    return _steps_from_env("NSMBS_WARP_STREAMS", 1, 16, what="streams")
 
 
 #: parts of MuJoCo Warp's determinism (``opt.deterministic``, mujoco-mjx >= 4.2) that ``NSMBS_WARP_DETERMINISTIC`` names
@@ -253,9 +261,9 @@ def rollout_mode() -> str:
 
 
 @functools.lru_cache(maxsize=64)
-def _episode_rollout(scene, nworld: int, nstep: int, contacts: int):
+def _episode_rollout(scene, nworld: int, nstep: int, contacts: int, streams: int = 1):
     from .warp_episode import make_episode_rollout
-    return make_episode_rollout(scene, nworld, nstep, contacts)
+    return make_episode_rollout(scene, nworld, nstep, contacts, streams)
 
 
 @functools.lru_cache(maxsize=64)
@@ -277,7 +285,7 @@ def make_batch_rollout(scene, nworld: int, contacts: int | None = None):
         def by_episode(ctrl) -> Record:
             if ctrl.shape[0] != nworld:
                 raise ValueError(f"this rollout runs {nworld} worlds, got a batch of {ctrl.shape[0]}")
-            return _episode_rollout(scene, nworld, int(ctrl.shape[1]), contacts)(ctrl)
+            return _episode_rollout(scene, nworld, int(ctrl.shape[1]), contacts, world_streams())(ctrl)
         return by_episode
     from mujoco import mjx
     m, mx = put_scene(scene)

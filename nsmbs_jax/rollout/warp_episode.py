@@ -133,11 +133,12 @@ class StepChunks:
 
 class _Episodes:
     """MuJoCo Warp model, data and kept buffers for ``nworld`` episodes of ``nstep`` steps, made on the
-    device of the first call (an FFI call runs on the device XLA picked)."""
+    device of the first call (an FFI call runs on the device XLA picked). ``model`` is the scene's awake
+    sensor model (made here if not given)."""
 
-    def __init__(self, scene, nworld: int, nstep: int, contacts: int):
+    def __init__(self, scene, nworld: int, nstep: int, contacts: int, model=None):
         self.scene, self.B, self.N, self.contacts = scene, nworld, nstep, contacts
-        self.m = awake(sensors.sensor_model(scene))  # as the step rollout runs it
+        self.m = model if model is not None else awake(sensors.sensor_model(scene))  # as the step rollout runs it
         self.ready = False
         self.lock = threading.Lock()
 
@@ -165,28 +166,76 @@ class _Episodes:
     def _reset(self):
         start_episode(self.mw, self.d, self.q0, self.u, self.t)
 
-    def start(self, ctrl):
-        """Ready to run the episodes of controls ``ctrl`` (a Warp array ``[B, N, nu]``): the data made and,
-        once, the kernels loaded and the graphs captured (:meth:`StepChunks.prepare`), the controls kept,
-        and every world at the start state with step 0's controls set."""
+    def start(self, ctrl, lo: int = 0):
+        """Ready to run the episodes of controls ``ctrl[lo : lo + B]`` (``ctrl`` a Warp array ``[>= lo + B, N,
+        nu]``): the data made and, once, the kernels loaded and the graphs captured
+        (:meth:`StepChunks.prepare`), the controls kept, and every world at the start state with step
+        0's controls set."""
         if not self.ready:
             self._make()
-        wp.copy(self.u, ctrl)
+        per = self.N * self.m.nu
+        wp.copy(self.u, ctrl, src_offset=lo * per, count=self.B * per)
         self.chunks.prepare(self._reset)
         self._reset()
 
+    def finish(self, rows, bad, lo: int = 0):
+        """The episodes' sensor rows and overflow flags into worlds ``lo : lo + B`` of ``rows`` and ``bad``."""
+        per = self.N * self.m.nsensordata
+        wp.copy(rows, self.rows, dest_offset=lo * per, count=self.B * per)
+        wp.copy(bad, self.bad, dest_offset=lo * self.N, count=self.B * self.N)
+
+    def __call__(self, ctrl, rows, bad, lo: int = 0):
+        with self.lock:
+            self.start(ctrl, lo)
+            self.chunks.run()
+            self.finish(rows, bad, lo)
+
+
+class _Streams:
+    """A call's ``nworld`` worlds cut into ``k`` parts of nearly equal size (``warp_backend.world_streams``),
+    each an :class:`_Episodes` of its own (model, data, kept buffers, graphs). On a GPU each part runs on
+    a CUDA stream of its own, which first waits for the call's stream (XLA's controls are ready there)
+    and which the call's stream then waits for: a step at a few hundred worlds is a chain of about 100
+    small kernels, each too short to fill the card, so the parts' chains can run side by side. The
+    parts share nothing that a step writes, so their records are each world's records as one part would
+    give them (on Warp's CPU device, where the parts run one after another, bit for bit:
+    ``tests/test_warp_backend.py``). ``k = 1`` runs the one part on the call's stream."""
+
+    def __init__(self, scene, nworld: int, nstep: int, contacts: int, k: int):
+        m = awake(sensors.sensor_model(scene))
+        sizes = [len(a) for a in np.array_split(np.arange(nworld), max(1, min(k, nworld)))]
+        self.los = [int(x) for x in np.cumsum([0] + sizes[:-1])]
+        self.parts = [_Episodes(scene, n, nstep, contacts, model=m) for n in sizes]
+        self.m = m
+        self.streams = None
+        self.lock = threading.Lock()
+
+    @property
+    def ready(self) -> bool:
+        """Whether every part's data has been made (on the first call)."""
+        return all(p.ready for p in self.parts)
+
     def __call__(self, ctrl, rows, bad):
         with self.lock:
-            self.start(ctrl)
-            self.chunks.run()
-            wp.copy(rows, self.rows)
-            wp.copy(bad, self.bad)
+            if len(self.parts) == 1 or not wp.get_device().is_cuda:
+                for part, lo in zip(self.parts, self.los):
+                    part(ctrl, rows, bad, lo)
+                return
+            if self.streams is None:
+                self.streams = [wp.Stream(wp.get_device()) for _ in self.parts]
+            call = wp.get_stream()
+            for part, lo, stream in zip(self.parts, self.los, self.streams):
+                with wp.ScopedStream(stream):  # waits for the call's stream on entry
+                    part(ctrl, rows, bad, lo)
+            for stream in self.streams:
+                call.wait_stream(stream)
 
 
-def make_episode_rollout(scene, nworld: int, nstep: int, contacts: int):
+def make_episode_rollout(scene, nworld: int, nstep: int, contacts: int, streams: int = 1):
     """Returns ``rollout(ctrl [nworld, nstep, nu]) -> Record [nworld, nstep, ...]`` (jittable): the
-    whole episode in one FFI call (see the module's docstring)."""
-    runner = _Episodes(scene, nworld, nstep, contacts)
+    whole episode in one FFI call (see the module's docstring), its worlds in ``streams`` parts
+    (:class:`_Streams`)."""
+    runner = _Streams(scene, nworld, nstep, contacts, streams)
     m = runner.m
 
     def episodes(ctrl: wp.array3d(dtype=float), rows: wp.array3d(dtype=float), bad: wp.array2d(dtype=int)):
