@@ -311,7 +311,7 @@ PY
     # the episode rollout's worlds cut into NSMBS_WARP_STREAMS parts, a CUDA stream each (k in $WSTREAMS,
     # one process each, in that order): the 10-seed generation's 500 episodes alone and one jitted generation
     for k in ${WSTREAMS:-1 2 4 8 1 4}; do
-      NSMBS_WARP_STREAMS=$k timeout ${ST_TIMEOUT:-120} python3 benchmarks/search_split.py --backend warp \
+      NSMBS_WARP_STREAMS=$k timeout ${ST_TIMEOUT:-240} python3 benchmarks/search_split.py --backend warp \
         --seeds 10 --repeats ${REPEATS:-3} --only rollout generation 2>&1 | grep '^{\|rror' | tee -a "$OUT/streams.jsonl"
     done
     keep_kernels
