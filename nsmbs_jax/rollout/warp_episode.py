@@ -21,6 +21,8 @@ rollout (on the first call) whatever addresses XLA gives later calls. On Warp's 
 graph: the same kernels are launched one by one. The model, sensors, contact and constraint
 budgets, overflow bits and determinism (``NSMBS_WARP_DETERMINISTIC``) are the step rollout's, so the
 two give the same records (``tests/test_warp_backend.py``). It is the default; ``NSMBS_WARP_ROLLOUT=step`` picks the scan.
+``NSMBS_WARP_STREAMS=k`` cuts a call's worlds into ``k`` parts, each with all of the above and, on a GPU,
+a CUDA stream of its own (:class:`_Streams`).
 
 No ``from __future__ import annotations``: Warp reads the kernels' and the FFI function's annotations as types.
 """
