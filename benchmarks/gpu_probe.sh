@@ -72,6 +72,14 @@ python3 -c "import jax, mujoco; print('jax', jax.__version__, 'mujoco', mujoco._
 solver_args() { local a=($1) r="" i; for ((i = 0; i < ${#a[@]}; i += 2)); do r="$r --solver ${a[i]} ${a[i+1]}"; done; echo "$r"; }
 quiet() { grep -v -i "warning\|^Module\|linesearch\|iterations limit" | tee -a "$OUT/bench.log" | tail -${1:-4}; }
 B="python3 benchmarks/throughput.py --scenes kuka_iiwa14/cube --repeats ${REPEATS:-2}"
+# each value k of $2 for the variable $1, one process each: search_split.py's 10-seed parts $3, rows to $OUT/$4
+per_value() {
+  local k
+  for k in $2; do
+    env "$1=$k" timeout ${PV_TIMEOUT:-240} python3 benchmarks/search_split.py --backend warp \
+      --seeds 10 --repeats ${REPEATS:-3} --only $3 2>&1 | grep '^{\|rror' | tee -a "$OUT/$4"
+  done
+}
 wphys() {
   timeout ${WPHYS_TIMEOUT:-240} $B --backends warp --batches ${WBATCHES:-512 4096 16384} $(solver_args "${WSOLVERS:-20 10 6 6}") \
     --json "$OUT/warp_physics.json" 2>&1 | quiet 8
@@ -302,18 +310,12 @@ PY
   gsteps)
     # the episode rollout's steps a graph (NSMBS_WARP_GRAPH_STEPS in $GSTEPS, one process each, in that
     # order): the 10-seed generation's 500 episodes alone
-    for k in ${GSTEPS:-8 1 8 1}; do
-      NSMBS_WARP_GRAPH_STEPS=$k timeout ${GS_TIMEOUT:-90} python3 benchmarks/search_split.py --backend warp \
-        --seeds 10 --repeats ${REPEATS:-3} --only rollout 2>&1 | grep '^{\|rror' | tee -a "$OUT/gsteps.jsonl"
-    done
+    PV_TIMEOUT=${GS_TIMEOUT:-90} per_value NSMBS_WARP_GRAPH_STEPS "${GSTEPS:-8 1 8 1}" rollout gsteps.jsonl
     ;;
   streams)
     # the episode rollout's worlds cut into NSMBS_WARP_STREAMS parts, a CUDA stream each (k in $WSTREAMS,
     # one process each, in that order): the 10-seed generation's 500 episodes alone and one jitted generation
-    for k in ${WSTREAMS:-1 2 4 8 1 4}; do
-      NSMBS_WARP_STREAMS=$k timeout ${ST_TIMEOUT:-240} python3 benchmarks/search_split.py --backend warp \
-        --seeds 10 --repeats ${REPEATS:-3} --only rollout generation 2>&1 | grep '^{\|rror' | tee -a "$OUT/streams.jsonl"
-    done
+    PV_TIMEOUT=${ST_TIMEOUT:-240} per_value NSMBS_WARP_STREAMS "${WSTREAMS:-1 2 4 8 1 4}" "rollout generation" streams.jsonl
     keep_kernels
     ;;
   setup)

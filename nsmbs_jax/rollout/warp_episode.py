@@ -142,7 +142,6 @@ class _Episodes:
         self.scene, self.B, self.N, self.contacts = scene, nworld, nstep, contacts
         self.m = model if model is not None else awake(sensors.sensor_model(scene))  # as the step rollout runs it
         self.ready = False
-        self.lock = threading.Lock()
 
     def _make(self):
         m, B, N = self.m, self.B, self.N
@@ -187,10 +186,10 @@ class _Episodes:
         wp.copy(bad, self.bad, dest_offset=lo * self.N, count=self.B * self.N)
 
     def __call__(self, ctrl, rows, bad, lo: int = 0):
-        with self.lock:
-            self.start(ctrl, lo)
-            self.chunks.run()
-            self.finish(rows, bad, lo)
+        """Runs worlds ``lo : lo + B`` of a call (the caller, :class:`_Streams`, holds the call's lock)."""
+        self.start(ctrl, lo)
+        self.chunks.run()
+        self.finish(rows, bad, lo)
 
 
 class _Streams:
