@@ -209,8 +209,8 @@ def test_steps_per_graph_change_no_value(monkeypatch):
 
 
 def test_world_streams_change_no_value(monkeypatch):
-    """NSMBS_WARP_STREAMS=k cuts a call's worlds into k parts (a CUDA stream each on a GPU; one after
-    another on Warp's CPU device): 3 worlds in 2 parts (2 + 1) and in 3 give each world the records of one
+    """NSMBS_WARP_STREAMS=k cuts a call's worlds into k parts (a CUDA stream each on a GPU; on Warp's
+    CPU device their chunks of steps run in turn, 40 steps as 5 chunks of 8 each): 3 worlds in 2 parts (2 + 1) and in 3 give each world the records of one
     part, bit for bit, again on a second call; more parts than worlds is one part a world; a count that
     is not one is a one-line error."""
     from nsmbs_jax.errors import InputError

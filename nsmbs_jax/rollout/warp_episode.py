@@ -125,12 +125,17 @@ class StepChunks:
             self.graphs = graphs
         self.ready = True
 
+    def launch(self, n: int, stream=None):
+        """One chunk of ``n`` steps: its graph replayed on ``stream`` (the current stream if None), or on
+        the CPU its kernels launched."""
+        if self.graphs is not None:
+            wp.capture_launch(self.graphs[n], stream=stream)
+        else:
+            self.chunk(n)
+
     def run(self):
         for n in self.sizes():
-            if self.graphs is not None:
-                wp.capture_launch(self.graphs[n])
-            else:
-                self.chunk(n)
+            self.launch(n)
 
 
 class _Episodes:
@@ -199,8 +204,9 @@ class _Streams:
     and which the call's stream then waits for: a step at a few hundred worlds is a chain of about 100
     small kernels, each too short to fill the card, so the parts' chains can run side by side. The
     parts share nothing that a step writes, so their records are each world's records as one part would
-    give them (on Warp's CPU device, where the parts run one after another, bit for bit:
-    ``tests/test_warp_backend.py``). ``k = 1`` runs the one part on the call's stream."""
+    give them (on Warp's CPU device, where the parts' chunks run in turn on the one device, bit for
+    bit: ``tests/test_warp_backend.py``). The parts' chunks are launched in turn, chunk by chunk, so
+    every stream is busy from the start. ``k = 1`` runs the one part on the call's stream."""
 
     def __init__(self, scene, nworld: int, nstep: int, contacts: int, k: int):
         m = awake(sensors.sensor_model(scene))
@@ -218,18 +224,31 @@ class _Streams:
 
     def __call__(self, ctrl, rows, bad):
         with self.lock:
-            if len(self.parts) == 1 or not wp.get_device().is_cuda:
-                for part, lo in zip(self.parts, self.los):
-                    part(ctrl, rows, bad, lo)
+            if len(self.parts) == 1:
+                self.parts[0](ctrl, rows, bad, 0)
                 return
-            if self.streams is None:
+            cuda = wp.get_device().is_cuda
+            if cuda and self.streams is None:
                 self.streams = [wp.Stream(wp.get_device()) for _ in self.parts]
-            call = wp.get_stream()
-            for part, lo, stream in zip(self.parts, self.los, self.streams):
-                with wp.ScopedStream(stream):  # waits for the call's stream on entry
-                    part(ctrl, rows, bad, lo)
-            for stream in self.streams:
-                call.wait_stream(stream)
+            streams = self.streams or [None] * len(self.parts)
+            call = wp.get_stream() if cuda else None
+            for part, lo, stream in zip(self.parts, self.los, streams):
+                with wp.ScopedStream(stream):  # waits for the call's stream on entry (the controls)
+                    part.start(ctrl, lo)
+            # the parts' chunks interleaved, so that every stream has work queued from the first chunk on
+            # (a stream's queue of pending launches is finite: one part's whole episode queued first could
+            # hold the host until that part had nearly run)
+            plans = [part.chunks.sizes() for part in self.parts]
+            for i in range(max(len(p) for p in plans)):
+                for part, stream, plan in zip(self.parts, streams, plans):
+                    if i < len(plan):
+                        part.chunks.launch(plan[i], stream)
+            for part, lo, stream in zip(self.parts, self.los, streams):
+                with wp.ScopedStream(stream, sync_enter=False):
+                    part.finish(rows, bad, lo)
+            if cuda:
+                for stream in streams:
+                    call.wait_stream(stream)
 
 
 def make_episode_rollout(scene, nworld: int, nstep: int, contacts: int, streams: int = 1):
