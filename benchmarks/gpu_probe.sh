@@ -48,7 +48,8 @@
 #       sweep the 10-seed, 1000-generation nsmbs run, resumed call after call (each stops it after $SWEEP_TIMEOUT s)
 #       gsteps the episode rollout's steps a graph (NSMBS_WARP_GRAPH_STEPS in $GSTEPS): the 500 episodes alone
 #       streams the episode rollout's worlds in NSMBS_WARP_STREAMS parts, a CUDA stream each (k in $WSTREAMS):
-#             the 500 episodes alone and the 10-seed generation, one process each
+#             the 500 episodes alone and the 10-seed generation, one process each; then physics at
+#             $WBATCHES with raw MuJoCo Warp in as many parts, for each k in $WSPHYS
 #       setup only the installs (and keeping .wpa's part for the next call)
 # Each part has its own timeout (env *_TIMEOUT) so that a call ends inside the device's 600 s.
 set -u
@@ -317,6 +318,12 @@ PY
     # one process each, in that order): the 10-seed generation's 500 episodes alone and one jitted generation
     PV_TIMEOUT=${ST_TIMEOUT:-240} per_value NSMBS_WARP_STREAMS "${WSTREAMS:-1 2 4 8 1 4}" "rollout generation" streams.jsonl
     keep_kernels
+    # then physics at $WBATCHES (default 512) for each k in $WSPHYS (default 1 4), raw MuJoCo Warp cut into the
+    # same parts alongside: whether the card overlaps MuJoCo Warp's own chains, not only ours
+    for k in ${WSPHYS:-1 4}; do
+      NSMBS_WARP_STREAMS=$k timeout ${WPHYS_TIMEOUT:-150} $B --backends warp --batches ${WBATCHES:-512} --solver 20 10 \
+        --json "$OUT/streams_physics_$k.json" 2>&1 | quiet 3
+    done
     ;;
   setup)
     ;;

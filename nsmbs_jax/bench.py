@@ -231,13 +231,14 @@ def bench_search(scene_key, backend, generations, seeds, threads=None, iteration
 
 
 def _warp_graphs(backend):
-    """For ``warp``: the rollout mode, the episode rollout's steps a graph, MJX's graph mode, the rollout
-    scan's unroll, the determinism bits, and the most CUDA graphs one FFI call cached (32: it kept recapturing)."""
+    """For ``warp``: the rollout mode, the episode rollout's steps a graph and its parts (CUDA streams; raw
+    MuJoCo Warp is cut alike), MJX's graph mode, the rollout scan's unroll, the determinism bits, and the
+    most CUDA graphs one FFI call cached (32: it kept recapturing)."""
     if backend != "warp":
         return {}
     from nsmbs_jax.rollout.warp_backend import (determinism, graph_cache_sizes, graph_mode, graph_steps, rollout_mode,
-                                                scan_unroll)
-    return {"warp_rollout": rollout_mode(), "warp_graph_steps": graph_steps(), "warp_graph": getattr(graph_mode(), "name", "default"), "warp_unroll": scan_unroll(),
+                                                scan_unroll, world_streams)
+    return {"warp_rollout": rollout_mode(), "warp_graph_steps": graph_steps(), "warp_streams": world_streams(), "warp_graph": getattr(graph_mode(), "name", "default"), "warp_unroll": scan_unroll(),
             "warp_deterministic": determinism(),
             "warp_graphs_max": max(graph_cache_sizes(), default=None)}
 

@@ -293,7 +293,8 @@ def test_solver_iteration_cap_is_not_an_overflow(monkeypatch):
 
 def test_raw_warp_ceiling_runs_the_same_episodes():
     """The benchmark's raw MuJoCo Warp ceiling must simulate what the backend simulates: the same
-    controls from the same start give the C rollout's final state (float32 on Warp, so within 1e-3)."""
+    controls from the same start give the C rollout's final state (float32 on Warp, so within 1e-3),
+    in one part and with its worlds in two (NSMBS_WARP_STREAMS's parts), bit for bit alike."""
     import mujoco
     from mujoco import rollout as mj_rollout
 
@@ -301,13 +302,17 @@ def test_raw_warp_ceiling_runs_the_same_episodes():
     ev = evaluator("kuka_iiwa14", "cube", "native")
     ctrl, _ = ev._controls(jnp.asarray(fixture_genomes("kuka_iiwa14/cube")))
     ctrl = np.asarray(ctrl, np.float64)[:, :60]
-    run = raw_warp(ev.scene, ctrl)
+    run = raw_warp(ev.scene, ctrl, streams=1)
     run()  # a second run starts again from the start state
     m = ev.scene.model  # plain, as the ceiling runs it; sensors add no state
     init = np.repeat(ev._native.initial_state[None], 2, 0)
     state, _ = mj_rollout.rollout(m, mujoco.MjData(m), init, ctrl)
     qpos_c = state[:, -1, 1:1 + m.nq]  # full-physics state: time, then qpos
-    np.testing.assert_allclose(run.data.qpos.numpy(), qpos_c, atol=1e-3)
+    (d,) = run.data
+    np.testing.assert_allclose(d.qpos.numpy(), qpos_c, atol=1e-3)
+    two = raw_warp(ev.scene, ctrl, streams=2)
+    assert [x.nworld for x in two.data] == [1, 1]
+    np.testing.assert_array_equal(np.concatenate([x.qpos.numpy() for x in two.data]), d.qpos.numpy())
 
 
 def test_graph_mode_from_the_environment(monkeypatch):

@@ -148,7 +148,10 @@ class _Episodes:
         self.m = model if model is not None else awake(sensors.sensor_model(scene))  # as the step rollout runs it
         self.ready = False
 
-    def _make(self):
+    def make(self):
+        """The MuJoCo Warp model, data and kept buffers, on the current device (once)."""
+        if self.ready:
+            return
         m, B, N = self.m, self.B, self.N
         self.mw = mw = mjw.put_model(m)
         for k, v in opt_overrides().items():
@@ -177,8 +180,7 @@ class _Episodes:
         nu]``): the data made and, once, the kernels loaded and the graphs captured
         (:meth:`StepChunks.prepare`), the controls kept, and every world at the start state with step
         0's controls set."""
-        if not self.ready:
-            self._make()
+        self.make()
         per = self.N * self.m.nu
         wp.copy(self.u, ctrl, src_offset=lo * per, count=self.B * per)
         self.chunks.prepare(self._reset)
@@ -197,20 +199,56 @@ class _Episodes:
         self.finish(rows, bad, lo)
 
 
+def split_worlds(nworld: int, k: int) -> list[int]:
+    """Sizes of the ``min(k, nworld)`` nearly equal parts that ``nworld`` worlds are cut into."""
+    return [len(a) for a in np.array_split(np.arange(nworld), max(1, min(k, nworld)))]
+
+
+def cuda_streams(n: int) -> list:
+    """``n`` new CUDA streams on the current device, or ``[None] * n`` (the current stream) on the CPU or
+    for one part."""
+    if n > 1 and wp.get_device().is_cuda:
+        return [wp.Stream(wp.get_device()) for _ in range(n)]
+    return [None] * n
+
+
+def interleaved(parts, streams):
+    """Runs parts of a batch side by side: ``parts`` are ``(start, chunks, finish)``, ``start()`` and
+    ``finish()`` callables and ``chunks`` a :class:`StepChunks`, and ``streams`` a stream each (or None:
+    the current stream). Each part's ``start`` runs on its stream once that stream has waited for the
+    current one (where the inputs are ready); then the parts' chunks are launched in turn, chunk by
+    chunk, so that every stream has work queued from the first chunk on (a stream's queue of pending
+    launches is finite: one part's whole episode queued first could hold the host until that part had
+    nearly run); then each ``finish``, and the current stream waits for every part's."""
+    call = wp.get_stream() if any(s is not None for s in streams) else None
+    for (start, _, _), stream in zip(parts, streams):
+        with wp.ScopedStream(stream):  # waits for the current stream on entry
+            start()
+    plans = [chunks.sizes() for _, chunks, _ in parts]
+    for i in range(max(len(p) for p in plans)):
+        for (_, chunks, _), stream, plan in zip(parts, streams, plans):
+            if i < len(plan):
+                chunks.launch(plan[i], stream)
+    for (_, _, finish), stream in zip(parts, streams):
+        with wp.ScopedStream(stream, sync_enter=False):
+            finish()
+    if call is not None:
+        for stream in streams:
+            call.wait_stream(stream)
+
+
 class _Streams:
     """A call's ``nworld`` worlds cut into ``k`` parts of nearly equal size (``warp_backend.world_streams``),
     each an :class:`_Episodes` of its own (model, data, kept buffers, graphs). On a GPU each part runs on
-    a CUDA stream of its own, which first waits for the call's stream (XLA's controls are ready there)
-    and which the call's stream then waits for: a step at a few hundred worlds is a chain of about 100
-    small kernels, each too short to fill the card, so the parts' chains can run side by side. The
+    a CUDA stream of its own (:func:`interleaved`): a step at a few hundred worlds is a chain of about
+    100 small kernels, each too short to fill the card, so the parts' chains can run side by side. The
     parts share nothing that a step writes, so their records are each world's records as one part would
-    give them (on Warp's CPU device, where the parts' chunks run in turn on the one device, bit for
-    bit: ``tests/test_warp_backend.py``). The parts' chunks are launched in turn, chunk by chunk, so
-    every stream is busy from the start. ``k = 1`` runs the one part on the call's stream."""
+    give them (on Warp's CPU device, where the parts' chunks of steps run in turn, bit for bit:
+    ``tests/test_warp_backend.py``). ``k = 1`` runs the one part on the call's stream."""
 
     def __init__(self, scene, nworld: int, nstep: int, contacts: int, k: int):
         m = awake(sensors.sensor_model(scene))
-        sizes = [len(a) for a in np.array_split(np.arange(nworld), max(1, min(k, nworld)))]
+        sizes = split_worlds(nworld, k)
         self.los = [int(x) for x in np.cumsum([0] + sizes[:-1])]
         self.parts = [_Episodes(scene, n, nstep, contacts, model=m) for n in sizes]
         self.m = m
@@ -227,28 +265,12 @@ class _Streams:
             if len(self.parts) == 1:
                 self.parts[0](ctrl, rows, bad, 0)
                 return
-            cuda = wp.get_device().is_cuda
-            if cuda and self.streams is None:
-                self.streams = [wp.Stream(wp.get_device()) for _ in self.parts]
-            streams = self.streams or [None] * len(self.parts)
-            call = wp.get_stream() if cuda else None
-            for part, lo, stream in zip(self.parts, self.los, streams):
-                with wp.ScopedStream(stream):  # waits for the call's stream on entry (the controls)
-                    part.start(ctrl, lo)
-            # the parts' chunks interleaved, so that every stream has work queued from the first chunk on
-            # (a stream's queue of pending launches is finite: one part's whole episode queued first could
-            # hold the host until that part had nearly run)
-            plans = [part.chunks.sizes() for part in self.parts]
-            for i in range(max(len(p) for p in plans)):
-                for part, stream, plan in zip(self.parts, streams, plans):
-                    if i < len(plan):
-                        part.chunks.launch(plan[i], stream)
-            for part, lo, stream in zip(self.parts, self.los, streams):
-                with wp.ScopedStream(stream, sync_enter=False):
-                    part.finish(rows, bad, lo)
-            if cuda:
-                for stream in streams:
-                    call.wait_stream(stream)
+            if self.streams is None:
+                self.streams = cuda_streams(len(self.parts))
+                for part in self.parts:
+                    part.make()
+            interleaved([(lambda p=p, lo=lo: p.start(ctrl, lo), p.chunks, lambda p=p, lo=lo: p.finish(rows, bad, lo))
+                         for p, lo in zip(self.parts, self.los)], self.streams)
 
 
 def make_episode_rollout(scene, nworld: int, nstep: int, contacts: int, streams: int = 1):

@@ -2,48 +2,57 @@
 
 Imported only by the benchmark (it needs warp-lang). It runs its steps as the episode rollout does
 (``rollout.warp_episode.StepChunks``: chunks of ``NSMBS_WARP_GRAPH_STEPS`` steps, one captured graph
-each, the next step's controls set by ``next_ctrl`` after each step), so the ceiling and the default
-rollout feed MuJoCo Warp the same way, and the ratio between them is what ours adds.
+each, the next step's controls set by ``next_ctrl`` after each step) and cuts its worlds into the same parts (``NSMBS_WARP_STREAMS``), so
+the ceiling and the default rollout feed MuJoCo Warp the same way, and the ratio between them is what
+ours adds.
 """
 import mujoco.mjx.third_party.mujoco_warp as mjw
 import numpy as np
 import warp as wp
 
 from ..scenes import awake
-from .warp_backend import constraint_budget, determinism, graph_steps
-from .warp_episode import StepChunks, next_ctrl, start_episode
+from .warp_backend import constraint_budget, determinism, graph_steps, world_streams
+from .warp_episode import StepChunks, cuda_streams, interleaved, next_ctrl, split_worlds, start_episode
 
 
-def raw_warp(scene, ctrl):
+def raw_warp(scene, ctrl, streams: int | None = None):
     """``run()``: one batch of raw MuJoCo Warp with the given controls ``[B, N, nu]`` (``mujoco_warp.step``
     on the plain scene model, sleeping off as in the ``warp`` backend: no sensors, nothing of ours; on
-    a GPU captured CUDA graphs of chunks of steps, replayed), from the scene's start state. The ceiling of the ``warp`` backend, as raw
-    ``mujoco.rollout`` is of ``native``. The first run (compile, capture) happens here."""
+    a GPU captured CUDA graphs of chunks of steps, replayed), from the scene's start state. The ceiling
+    of the ``warp`` backend, as raw ``mujoco.rollout`` is of ``native``. Its worlds are cut into
+    ``streams`` parts (default: ``NSMBS_WARP_STREAMS``, as the backend cuts them), each with data of
+    its own and, on a GPU, a CUDA stream of its own, run side by side (``warp_episode.interleaved``).
+    The first run (compile, capture) happens here."""
     m = awake(scene.model)
-    B, N, nu = ctrl.shape
+    nu = ctrl.shape[2]
     mw = mjw.put_model(m)
     mw.opt.warn_overflow = 0
     mw.opt.deterministic = determinism()  # as the backend runs it (NSMBS_WARP_DETERMINISTIC)
     budget = scene.contact_budget
-    d = mjw.make_data(m, nworld=B, naconmax=budget * B, njmax=constraint_budget(m, budget))
-    q0 = wp.array(np.tile(scene.initial_qpos(), (B, 1)).astype(np.float32))
-    u = wp.array(np.asarray(ctrl, np.float32))
-    t = wp.zeros(1, dtype=int)
+    sizes = split_worlds(ctrl.shape[0], world_streams() if streams is None else streams)
+    parts, lo = [], 0
+    for B in sizes:
+        d = mjw.make_data(m, nworld=B, naconmax=budget * B, njmax=constraint_budget(m, budget))
+        q0 = wp.array(np.tile(scene.initial_qpos(), (B, 1)).astype(np.float32))
+        u = wp.array(np.asarray(ctrl[lo:lo + B], np.float32))
+        t = wp.zeros(1, dtype=int)
 
-    def step(k):
-        mjw.step(mw, d)
-        wp.launch(next_ctrl, dim=(B, nu), inputs=[u, t, k], outputs=[d.ctrl])
+        def step(k, d=d, u=u, t=t, B=B):
+            mjw.step(mw, d)
+            wp.launch(next_ctrl, dim=(B, nu), inputs=[u, t, k], outputs=[d.ctrl])
 
-    def reset():
-        start_episode(mw, d, q0, u, t)
+        def reset(d=d, q0=q0, u=u, t=t):
+            start_episode(mw, d, q0, u, t)
 
-    chunks = StepChunks(step, t, N, graph_steps())
-    chunks.prepare(reset)  # compiles the kernels, captures the graphs
+        chunks = StepChunks(step, t, ctrl.shape[1], graph_steps())
+        chunks.prepare(reset)  # compiles the kernels, captures the graphs
+        parts.append((reset, chunks, d))
+        lo += B
+    ss = cuda_streams(len(parts))
 
     def run():
-        reset()
-        chunks.run()
+        interleaved([(reset, chunks, lambda: None) for reset, chunks, _ in parts], ss)
         wp.synchronize()
     run()
-    run.data = d  # the batch's final state, for checks
+    run.data = [d for _, _, d in parts]  # the batch's final state, a part each, for checks
     return run
