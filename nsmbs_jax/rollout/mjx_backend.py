@@ -70,7 +70,6 @@ def put_scene(scene):
 def make_rollout(scene):
     """Returns ``rollout(ctrl [N, nu]) -> Record [N, ...]`` for one episode (pure; vmap it)."""
     mx = put_scene(scene)
-    m = scene.model
     geom_class = jnp.asarray(scene.geom_class)
     geom_part = jnp.asarray(scene.geom_part)
     obj, ee = scene.object_body, scene.ee_body

@@ -84,7 +84,7 @@ class NativeEvaluator:
         Kuka + mug). The C threads' outputs and these rows are kept between calls (:meth:`_buffer`)."""
         ctrl = np.ascontiguousarray(ctrl, dtype=np.float64)
         B, N, _ = ctrl.shape
-        m, lean, k = self.sim_model, self._lean, self.sim_model.nsensordata
+        lean, k = self._lean, self.sim_model.nsensordata
         c0 = min(self.chunk, B)
         direct = sens is not None and not lean  # the C threads write the record's sensors themselves
         part = None if direct else self._buffer("sensordata", (c0, N, k))
