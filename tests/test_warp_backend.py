@@ -210,9 +210,9 @@ def test_steps_per_graph_change_no_value(monkeypatch):
 
 def test_world_streams_change_no_value(monkeypatch):
     """NSMBS_WARP_STREAMS=k cuts a call's worlds into k parts (a CUDA stream each on a GPU; on Warp's
-    CPU device their chunks of steps run in turn, 40 steps as 5 chunks of 8 each): 3 worlds in 2 parts (2 + 1) and in 3 give each world the records of one
-    part, bit for bit, again on a second call; more parts than worlds is one part a world; a count that
-    is not one is a one-line error."""
+    CPU device their chunks of steps run in turn, here 40 steps as 5 chunks of 8): 3 worlds in 2 parts
+    (2 + 1) and in 3 give each world the records of one part, bit for bit, again on a second call; more
+    parts than worlds is one part a world; a count that is not one is a one-line error."""
     from nsmbs_jax.errors import InputError
     ev = evaluator("kuka_iiwa14", "cube", "native")
     ctrl, _ = ev._controls(jnp.asarray(fixture_genomes("kuka_iiwa14/cube")))

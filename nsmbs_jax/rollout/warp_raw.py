@@ -2,9 +2,9 @@
 
 Imported only by the benchmark (it needs warp-lang). It runs its steps as the episode rollout does
 (``rollout.warp_episode.StepChunks``: chunks of ``NSMBS_WARP_GRAPH_STEPS`` steps, one captured graph
-each, the next step's controls set by ``next_ctrl`` after each step) and cuts its worlds into the same parts (``NSMBS_WARP_STREAMS``), so
-the ceiling and the default rollout feed MuJoCo Warp the same way, and the ratio between them is what
-ours adds.
+each, the next step's controls set by ``next_ctrl`` after each step) and cuts its worlds into the
+same parts (``NSMBS_WARP_STREAMS``), so the ceiling and the default rollout feed MuJoCo Warp the same
+way, and the ratio between them is what ours adds.
 """
 import mujoco.mjx.third_party.mujoco_warp as mjw
 import numpy as np
