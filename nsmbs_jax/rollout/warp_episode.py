@@ -133,10 +133,6 @@ class StepChunks:
         else:
             self.chunk(n)
 
-    def run(self):
-        for n in self.sizes():
-            self.launch(n)
-
 
 class _Episodes:
     """MuJoCo Warp model, data and kept buffers for ``nworld`` episodes of ``nstep`` steps, made on the
@@ -192,16 +188,12 @@ class _Episodes:
         wp.copy(rows, self.rows, dest_offset=lo * per, count=self.B * per)
         wp.copy(bad, self.bad, dest_offset=lo * self.N, count=self.B * self.N)
 
-    def __call__(self, ctrl, rows, bad, lo: int = 0):
-        """Runs worlds ``lo : lo + B`` of a call (the caller, :class:`_Streams`, holds the call's lock)."""
-        self.start(ctrl, lo)
-        self.chunks.run()
-        self.finish(rows, bad, lo)
 
 
-def split_worlds(nworld: int, k: int) -> list[int]:
-    """Sizes of the ``min(k, nworld)`` nearly equal parts that ``nworld`` worlds are cut into."""
-    return [len(a) for a in np.array_split(np.arange(nworld), max(1, min(k, nworld)))]
+def split_worlds(nworld: int, k: int) -> list[tuple[int, int]]:
+    """``(first world, worlds)`` of each of the ``min(k, nworld)`` nearly equal parts that ``nworld``
+    worlds are cut into."""
+    return [(int(a[0]), len(a)) for a in np.array_split(np.arange(nworld), max(1, min(k, nworld)))]
 
 
 def cuda_streams(n: int) -> list:
@@ -248,9 +240,9 @@ class _Streams:
 
     def __init__(self, scene, nworld: int, nstep: int, contacts: int, k: int):
         m = awake(sensors.sensor_model(scene))
-        sizes = split_worlds(nworld, k)
-        self.los = [int(x) for x in np.cumsum([0] + sizes[:-1])]
-        self.parts = [_Episodes(scene, n, nstep, contacts, model=m) for n in sizes]
+        split = split_worlds(nworld, k)
+        self.los = [lo for lo, _ in split]
+        self.parts = [_Episodes(scene, n, nstep, contacts, model=m) for _, n in split]
         self.m = m
         self.streams = None
         self.lock = threading.Lock()
@@ -262,10 +254,7 @@ class _Streams:
 
     def __call__(self, ctrl, rows, bad):
         with self.lock:
-            if len(self.parts) == 1:
-                self.parts[0](ctrl, rows, bad, 0)
-                return
-            if self.streams is None:
+            if self.streams is None:  # the first call: on its device
                 self.streams = cuda_streams(len(self.parts))
                 for part in self.parts:
                     part.make()
