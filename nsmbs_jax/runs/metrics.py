@@ -9,16 +9,27 @@ N_CELLS = 1000
 
 
 @functools.lru_cache(maxsize=4)
-def quaternion_cells(n_cells: int = N_CELLS, seed: int = 0, n_samples: int = 100_000, iters: int = 30) -> np.ndarray:
+def quaternion_cells(n_cells: int = N_CELLS, seed: int = 0, n_samples: int = 100_000, iters: int = 30,
+                     rows: int = 8192) -> np.ndarray:
     """CVT centroids [n, 4] on the canonical hemisphere of unit quaternions (w >= 0), from uniform
-    samples of S^3 (normalised Gaussians), spherical k-means with the sign-invariant |<p, q>| metric."""
+    samples of S^3 (normalised Gaussians), spherical k-means with the sign-invariant |<p, q>| metric.
+
+    Each iteration labels the samples ``rows`` at a time, in one kept buffer (the same labels, bit for
+    bit, as one product of all samples: 3x faster on two cores, where the whole [n_samples, n_cells]
+    product and its absolute value cost 21 s at the defaults). Computed once a process, at a run's
+    first success (``runs.runner``)."""
     rng = np.random.default_rng(seed)
     x = rng.normal(size=(n_samples, 4))
     x /= np.linalg.norm(x, axis=1, keepdims=True)
     x[x[:, 0] < 0] *= -1
     c = x[rng.choice(n_samples, n_cells, replace=False)]
+    rows = max(1, min(rows, n_samples))
+    lab = np.empty(n_samples, np.intp)
+    buf = np.empty((rows, n_cells))
     for _ in range(iters):
-        lab = np.argmax(np.abs(x @ c.T), axis=1)
+        for i in range(0, n_samples, rows):
+            p = np.matmul(x[i:i + rows], c.T, out=buf[:min(rows, n_samples - i)])
+            lab[i:i + rows] = np.argmax(np.abs(p, out=p), axis=1)
         sgn = np.sign(np.sum(x * c[lab], axis=1, keepdims=True))
         s = np.zeros_like(c)
         np.add.at(s, lab, x * sgn)
