@@ -14,10 +14,10 @@ def quaternion_cells(n_cells: int = N_CELLS, seed: int = 0, n_samples: int = 100
     """CVT centroids [n, 4] on the canonical hemisphere of unit quaternions (w >= 0), from uniform
     samples of S^3 (normalised Gaussians), spherical k-means with the sign-invariant |<p, q>| metric.
 
-    Each iteration labels the samples ``rows`` at a time, in one kept buffer (the same labels, bit for
-    bit, as one product of all samples: 3x faster on two cores, where the whole [n_samples, n_cells]
-    product and its absolute value cost 21 s at the defaults). Computed once a process, at a run's
-    first success (``runs.runner``)."""
+    Each iteration labels the samples ``rows`` at a time in one kept buffer: the same labels as one
+    [n_samples, n_cells] product of all samples (bit for bit on the machines tested,
+    ``tests/test_metrics.py``), without its 800 MB temporaries at the defaults (21 s down to 5.7 s on
+    two cores). Computed once a process, at a run's first success (``runs.runner``)."""
     rng = np.random.default_rng(seed)
     x = rng.normal(size=(n_samples, 4))
     x /= np.linalg.norm(x, axis=1, keepdims=True)
