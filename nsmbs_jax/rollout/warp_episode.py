@@ -189,7 +189,6 @@ class _Episodes:
         wp.copy(bad, self.bad, dest_offset=lo * self.N, count=self.B * self.N)
 
 
-
 def split_worlds(nworld: int, k: int) -> list[tuple[int, int]]:
     """``(first world, worlds)`` of each of the ``min(k, nworld)`` nearly equal parts that ``nworld``
     worlds are cut into."""

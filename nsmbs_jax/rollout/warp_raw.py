@@ -29,7 +29,7 @@ def raw_warp(scene, ctrl, streams: int | None = None):
     mw.opt.warn_overflow = 0
     mw.opt.deterministic = determinism()  # as the backend runs it (NSMBS_WARP_DETERMINISTIC)
     budget = scene.contact_budget
-    parts = []
+    jobs, datas = [], []
     for lo, B in split_worlds(ctrl.shape[0], world_streams() if streams is None else streams):
         d = mjw.make_data(m, nworld=B, naconmax=budget * B, njmax=constraint_budget(m, budget))
         q0 = wp.array(np.tile(scene.initial_qpos(), (B, 1)).astype(np.float32))
@@ -45,12 +45,13 @@ def raw_warp(scene, ctrl, streams: int | None = None):
 
         chunks = StepChunks(step, t, ctrl.shape[1], graph_steps())
         chunks.prepare(reset)  # compiles the kernels, captures the graphs
-        parts.append((reset, chunks, d))
-    jobs, ss = [(reset, chunks, lambda: None) for reset, chunks, _ in parts], cuda_streams(len(parts))
+        jobs.append((reset, chunks, lambda: None))
+        datas.append(d)
+    ss = cuda_streams(len(jobs))
 
     def run():
         interleaved(jobs, ss)
         wp.synchronize()
     run()
-    run.data = [d for _, _, d in parts]  # the batch's final state, a part each, for checks
+    run.data = datas  # the batch's final state, a part each, for checks
     return run
