@@ -7,6 +7,8 @@ import shutil
 import jax
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from nsmbs_jax.errors import InputError
 from nsmbs_jax.runs import RunConfig, checkpoint, run
@@ -175,6 +177,22 @@ def test_report(reference, tmp_path):
     names = {os.path.basename(p) for p in paths}
     assert {"coverage.png", "sample_efficiency.png", "sample_efficiency_per_generation.png", "table.md", "table.csv"} <= names
     assert all(os.path.getsize(p) > 100 for p in paths)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.floats(-1e3, 1e3), min_size=0, max_size=40), st.integers(0, 50))
+def test_moving_mean_matches_a_loop(x, w):
+    """The curves' smoothing: at each generation the plain mean of the samples of its window that lie in
+    the series, so a constant series stays constant up to its last generation (zero padding did not)."""
+    from nsmbs_jax.report.figures import moving_mean
+    got = moving_mean(x, w)
+    n = len(x)
+    w = max(1, min(w, n))
+    want = [np.mean(x[max(0, i - w // 2):min(n, i + (w - 1) // 2 + 1)]) for i in range(n)]
+    assert got.shape == (n,)
+    np.testing.assert_allclose(got, want, rtol=1e-9, atol=1e-9)
+    if x:
+        np.testing.assert_allclose(moving_mean(np.full(n, 7.0), w), 7.0)
 
 
 TOML = """

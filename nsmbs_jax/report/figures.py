@@ -32,6 +32,23 @@ def load_run(d: str) -> dict:
     return {"dir": d, "summary": summary, "curves": curves}
 
 
+def moving_mean(x, w: int) -> np.ndarray:
+    """Centred moving mean of ``x`` over ``w`` samples that, near either end, averages only the samples
+    inside the series (zero padding would pull the last and first generations towards 0)."""
+    x = np.asarray(x, dtype=float)
+    w = min(int(w), x.size)
+    if w <= 1:
+        return x.copy()
+    k = np.ones(w)
+    return np.convolve(x, k, mode="same") / np.convolve(np.ones_like(x), k, mode="same")
+
+
+def _width(labels, per_label=1.3, least=4.0) -> float:
+    """A figure width (inches) that gives each of ``labels`` room for its longest line at 10 pt."""
+    longest = max((len(line) for g in labels for line in str(g).split("\n")), default=0)
+    return max(least, len(labels) * max(per_label, 0.09 * longest + 0.3))
+
+
 def _label(s, labels_need_scene):
     return f"{s['algo']}" + (f"\n{s['robot']}/{s['object']}" if labels_need_scene else "")
 
@@ -62,7 +79,7 @@ def report(dirs, out: str) -> list[str]:
         return {g: [s[key] * scale for r in rs for s in r["summary"]["seeds"] if s[key] is not None] for g, rs in groups.items()}
 
     def boxplot(data, title, ylabel, name):
-        fig, ax = plt.subplots(figsize=(max(4, 1.3 * len(data)), 3.6))
+        fig, ax = plt.subplots(figsize=(_width(data), 3.6))
         labels = list(data)
         ax.boxplot([data[k] if data[k] else [np.nan] for k in labels], tick_labels=labels)
         ax.set_title(title)
@@ -86,9 +103,8 @@ def report(dirs, out: str) -> list[str]:
         n = min(len(m) for m in mats)
         a = 100 * np.array([m[:n] for m in mats])
         w = max(1, n // 20)
-        kern = np.ones(w) / w
-        mean = np.convolve(a.mean(0), kern, mode="same")
-        std = np.convolve(a.std(0), kern, mode="same")
+        mean = moving_mean(a.mean(0), w)
+        std = moving_mean(a.std(0), w)
         x = np.arange(1, n + 1)
         ax.plot(x, mean, label=g.replace("\n", " "))
         ax.fill_between(x, mean - std, mean + std, alpha=0.2)
@@ -99,7 +115,7 @@ def report(dirs, out: str) -> list[str]:
     ax.legend(fontsize=7)
     save(fig, "sample_efficiency_per_generation.png")
 
-    fig, ax = plt.subplots(figsize=(max(4, 1.3 * len(groups)), 3.4))
+    fig, ax = plt.subplots(figsize=(_width(groups), 3.4))
     rates = {g: 100 * np.mean([s["successes"] > 0 for r in rs for s in r["summary"]["seeds"]]) for g, rs in groups.items()}
     ax.bar(list(rates), list(rates.values()), color="tab:green")
     ax.set_ylim(0, 105)
@@ -110,7 +126,7 @@ def report(dirs, out: str) -> list[str]:
     mug = {g: rs for g, rs in groups.items() if rs[0]["summary"]["object"] == "mug"}
     if mug:
         from ..outcome import STYLES
-        fig, ax = plt.subplots(figsize=(max(4, 1.3 * len(mug)), 3.4))
+        fig, ax = plt.subplots(figsize=(_width(mug), 3.4))
         bottom = np.zeros(len(mug))
         for st in STYLES[1:]:
             v = np.array([np.mean([r["summary"]["aggregate"].get("style_shares", {}).get(st, 0) for r in rs]) * 100 for rs in mug.values()])
