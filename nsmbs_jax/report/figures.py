@@ -43,10 +43,10 @@ def moving_mean(x, w: int) -> np.ndarray:
     return np.convolve(x, k, mode="same") / np.convolve(np.ones_like(x), k, mode="same")
 
 
-def _width(labels, per_label=1.3, least=4.0) -> float:
-    """A figure width (inches) that gives each of ``labels`` room for its longest line at 10 pt."""
-    longest = max((len(line) for g in labels for line in str(g).split("\n")), default=0)
-    return max(least, len(labels) * max(per_label, 0.09 * longest + 0.3))
+def _width(labels) -> float:
+    """A figure width (inches, at least 4) that gives each of ``labels`` room for its longest line at 10 pt."""
+    longest = max((len(line) for g in labels for line in g.split("\n")), default=0)
+    return max(4.0, len(labels) * max(1.3, 0.09 * longest + 0.3))
 
 
 def _label(s, labels_need_scene):
