@@ -5,9 +5,9 @@ each variant, on the native backend (MuJoCo's C solver, the same physics the GPU
     python benchmarks/solver_fidelity.py --variant 6/6 --variant 4/10 --variant dt0.01
 
 A variant is ``ITER/LS`` (solver and line-search iterations), ``dtSECONDS`` (timestep), ``awake``
-(MuJoCo's sleeping off; the reference has it on, as every CPU scene does) or several joined with
-``+`` (``dt0.01+6/6``). For each fixture it prints whether success/failure of both
-genomes is the reference's and how far the object's final position (b1) moved; the last line counts
+(MuJoCo's sleeping off; the reference has it on, as every CPU scene does), ``euler`` (the Euler
+integrator; the reference is implicitfast) or several joined with ``+`` (``dt0.01+6/6``). For each
+fixture it prints whether success/failure of both genomes is the reference's and how far the object's final position (b1) moved; the last line counts
 the good grasps each variant keeps. A variant that loses good grasps changes what the search finds.
 
 Two genomes a scene are a thin test. ``--neighbours N`` adds N genomes around each good grasp
@@ -36,6 +36,8 @@ def parse_variant(text):
             kw["timestep"] = float(part[2:])
         elif part == "awake":
             kw["sleep"] = False
+        elif part == "euler":
+            kw["integrator"] = "euler"
         else:
             it, ls = part.split("/")
             kw.update(iterations=int(it), ls_iterations=int(ls))
@@ -44,7 +46,7 @@ def parse_variant(text):
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--variant", action="append", required=True, help="ITER/LS, dtSECONDS, awake, or several joined by +")
+    p.add_argument("--variant", action="append", required=True, help="ITER/LS, dtSECONDS, awake, euler, or several joined by +")
     p.add_argument("--threads", type=int, default=2)
     p.add_argument("--neighbours", type=int, default=0, help="genomes around each good grasp (0: none)")
     p.add_argument("--sigma", type=float, default=0.01, help="their Gaussian noise")

@@ -8,7 +8,8 @@ For each batch it prints one JSON line per row:
     ``implicit``): ms a replay, and the kernels the stage launches (counted by wrapping
     ``warp.launch`` during one uncaptured call), so ms / kernels is the cost of one launch in the chain;
   * ``variant``: the whole step under one option change, ms a step and ratio to the unchanged step
-    timed in the same rounds (``no contacts`` and ``no constraints`` are bounds, not settings);
+    timed in the same rounds (each variant in rounds of its own with the unchanged step, printed as
+    soon as it is timed; ``no contacts`` and ``no constraints`` are bounds, not settings);
   * ``counts``: contacts, constraint rows and solver iterations per world and step, averaged over
     the settle steps.
 
@@ -187,26 +188,30 @@ def main():
             k = stages[s][1]
             print(json.dumps({"batch": B, "stage": s, "ms": ms, "kernels": k, "us_per_kernel": 1e3 * ms / max(k, 1)}),
                   flush=True)
-        worlds = {"unchanged": base}
+        # each variant is timed against the unchanged step in rounds of its own and printed at once, so
+        # a call cut short (a variant's first build compiles MuJoCo Warp's kernels anew, tens of seconds
+        # on a card) keeps the rows it reached
+        ref_graph = stages["step"]
+        print(json.dumps({"batch": B, "variant": "unchanged", "kernels": ref_graph[1], "counts": base.counts}), flush=True)
         for name, change in _variants(ev.scene.model).items():
             if name == "unchanged" or (a.only and name not in a.only):
                 continue
             before, after = (None, None) if change == "sensors" else change
             try:
                 t0 = time.perf_counter()
-                worlds[name] = World(ev.scene, ctrl, before, after, settle=a.settle,
-                                     model=ev._native.model if change == "sensors" else None)
-                worlds[name].setup_s = time.perf_counter() - t0
+                world = World(ev.scene, ctrl, before, after, settle=a.settle,
+                              model=ev._native.model if change == "sensors" else None)
+                setup_s = time.perf_counter() - t0
             except Exception as exc:  # an option this MuJoCo Warp does not take: say so, go on
                 print(json.dumps({"batch": B, "variant": name, "error": str(exc).splitlines()[0][:200]}), flush=True)
-        names = list(worlds)
-        graphs = [worlds[n].graph(worlds[n].step) for n in names]
-        times = alternating([timer(gr[0], a.replays) for gr in graphs], a.rounds)
-        ref = times[0]
-        for n, t, gr in zip(names, times, graphs):
-            print(json.dumps({"batch": B, "variant": n, "ms": 1e3 * statistics.median(t) / a.replays, "kernels": gr[1],
+                continue
+            gr = world.graph(world.step)
+            ref, t = alternating([timer(ref_graph[0], a.replays), timer(gr[0], a.replays)], a.rounds)
+            print(json.dumps({"batch": B, "variant": name, "ms": 1e3 * statistics.median(t) / a.replays,
+                              "unchanged_ms": 1e3 * statistics.median(ref) / a.replays, "kernels": gr[1],
                               "ratio_to_unchanged": statistics.median(r / x for r, x in zip(ref, t)),
-                              "counts": worlds[n].counts, "setup_s": getattr(worlds[n], "setup_s", None)}), flush=True)
+                              "counts": world.counts, "setup_s": setup_s}), flush=True)
+            del world, gr
 
 
 if __name__ == "__main__":

@@ -77,6 +77,23 @@ def test_run_directory_format(reference):
     assert [n for n, _ in tm["chunk_seconds"]] == [1, 1, 1, 1] and sum(t for _, t in tm["chunk_seconds"]) < tm["search_s"]
 
 
+def test_generation_touched_counts_each_seeds_touching_episodes(tmp_path):
+    """``generation_touched`` in metrics.jsonl: at generation 0 (the initial population, which is the
+    population in checkpoint 0) it equals the touches counted by evaluating that population's genomes
+    again, seed by seed; later generations count at most lam children. Pepper touches the cube in
+    about half of its random episodes, so the counts are neither all zero nor all full."""
+    from nsmbs_jax.evaluate import make_evaluator
+    d = str(tmp_path / "run")
+    run(small(robot="pepper", object="cube", generations=2), d, progress=False)
+    lines = [json.loads(x) for x in open(os.path.join(d, "metrics.jsonl"))]
+    first = {x["seed"]: x["generation_touched"] for x in lines if x["generation"] == 0}
+    genomes = np.asarray(checkpoint.load(os.path.join(d, "checkpoints"), 0)["state"]["pop"]["genomes"])
+    ev = make_evaluator("pepper", "cube", "native", threads=2)
+    again = {seed: int(np.asarray(ev(genomes[seed]).touched).sum()) for seed in (0, 1)}
+    assert first == again and all(0 < n < 12 for n in again.values())
+    assert all(0 <= x["generation_touched"] <= 6 for x in lines if x["generation"] > 0)
+
+
 def test_interrupt_then_resume_is_exact(reference, tmp_path):
     d = str(tmp_path / "run")
     run(small(), d, progress=False, stop_after=1)  # as Ctrl-C after one generation

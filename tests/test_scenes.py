@@ -149,6 +149,15 @@ def test_bad_scene_options():
         SceneOptions(sleep="yes")
     with pytest.raises(InputError, match="timestep"):
         SceneOptions(timestep=0.0)
+    with pytest.raises(InputError, match="integrator must be one of implicitfast, euler, got 'rk4'"):
+        SceneOptions(integrator="rk4")
+
+
+def test_integrator_option():
+    """The scene's integrator is implicitfast unless the options ask for Euler."""
+    assert build_scene("kuka_iiwa14", "cube").model.opt.integrator == mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    m = build_scene("kuka_iiwa14", "cube", SceneOptions(integrator="euler")).model
+    assert m.opt.integrator == mujoco.mjtIntegrator.mjINT_EULER
 
 
 # two multi-geom bodies that land on a table and on each other: contacts of several geom pairs of one

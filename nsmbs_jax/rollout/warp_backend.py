@@ -123,7 +123,9 @@ def world_streams() -> int:
     """Parts, each on a CUDA stream of its own, that the episode rollout cuts a call's worlds into
     (``NSMBS_WARP_STREAMS``, default 1; ``rollout.warp_episode._Streams``). At a few hundred worlds a
     step is latency-bound: a chain of about 100 kernels, each too short to fill the card, so ``k``
-    shorter chains side by side may take little longer than one. No value depends on it."""
+    shorter chains side by side might take little longer than one. On an H200 they did not
+    overlap: a 10-seed generation of 500 worlds took 0.81 s in one part and 0.89, 1.02 and 1.14 s in
+    2, 4 and 8 (benchmarks/RESULTS.md, session 41). No value depends on it."""
     return _steps_from_env("NSMBS_WARP_STREAMS", 1, 16, what="streams")
 
 

@@ -150,6 +150,7 @@ def run(config: RunConfig, out_dir: str, *, resume: bool = False, overwrite: boo
     def record(gen, genomes, out):
         """Bookkeeping of one generation's evaluations (genomes [R, n, G], outcome [R, n])."""
         succ = np.asarray(out.success)
+        touched = np.asarray(out.touched).sum(axis=1)  # valid episodes whose hand touched the object
         comps = np.asarray(out.components)
         rows = {f: [] for f in repertoire.FIELDS}
         lines = []
@@ -180,7 +181,8 @@ def run(config: RunConfig, out_dir: str, *, resume: bool = False, overwrite: boo
             lines.append({"seed": int(seeds[i]), **({"variant": int(variant[i])} if config.vary else {}), "generation": int(gen), "evaluations": int(host.evaluations[i]),
                           "successes": int(host.successes[i]), "coverage": float(host.cells[i].sum()) / N_CELLS,
                           "sample_efficiency": float(host.successes[i] - host.init_successes[i]) / den if den else 0.0,
-                          "generation_successes": int(len(s)), "generation_sample_efficiency": float(len(s)) / n})
+                          "generation_successes": int(len(s)), "generation_sample_efficiency": float(len(s)) / n,
+                          "generation_touched": int(touched[i])})
         return rows, lines
 
     def flush(g0, g1, rows_list, lines_list):

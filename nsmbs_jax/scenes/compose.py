@@ -24,6 +24,9 @@ CLASS_NAMES = {TABLE: "table", OBJECT: "object", ARM: "arm", HAND: "hand", STATI
 AFFINITY = {TABLE: 0, FLOOR: 0, OBJECT: TABLE | FLOOR, ARM: TABLE, HAND: TABLE | OBJECT, STATIC: 0}
 
 
+INTEGRATORS = {"implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST, "euler": mujoco.mjtIntegrator.mjINT_EULER}
+
+
 @dataclass(frozen=True)
 class SceneOptions:
     """Physics options of a scene (defaults: 5 ms step, Newton solver, pyramidal cones, sleeping on).
@@ -40,6 +43,13 @@ class SceneOptions:
     Warp run the model with it off (:func:`awake`). The flag must be set before any ``MjData`` is
     made from the model: turning it on in a model whose data already existed crashed
     ``mujoco.rollout`` (mujoco 4.1.0).
+
+    ``integrator`` is ``"implicitfast"`` (the default: joint damping and actuator velocity terms
+    taken implicitly) or ``"euler"`` (semi-implicit Euler; MuJoCo still takes joint damping
+    implicitly). On MuJoCo Warp the implicit stage is 18 % of a 512-world step (H100), but Euler
+    changes the physics a search sees: it loses the good grasp on 4 of the 14 fixtures (all four
+    Kuka scenes) and flips 15.5 % of the outcomes near the grasps (``benchmarks/solver_fidelity.py
+    --variant euler``; benchmarks/RESULTS.md, session 41), so it is there to measure, not to use.
     """
 
     timestep: float = 0.005
@@ -48,6 +58,7 @@ class SceneOptions:
     friction: float = 1.0
     extra_hold_s: float = 1.0
     sleep: bool = True
+    integrator: str = "implicitfast"
 
     def __post_init__(self):
         from ..errors import InputError
@@ -57,6 +68,8 @@ class SceneOptions:
             raise InputError(f"solver iterations must be >= 1, got {self.iterations} and {self.ls_iterations} (line search)")
         if not isinstance(self.sleep, bool):
             raise InputError(f"sleep must be true or false, got {self.sleep!r}")
+        if self.integrator not in INTEGRATORS:
+            raise InputError(f"integrator must be one of {', '.join(INTEGRATORS)}, got {self.integrator!r}")
 
 
 @dataclass(frozen=True, eq=False)
@@ -158,7 +171,7 @@ def _build_spec(robot: RobotSpec, obj: ObjectSpec, options: SceneOptions) -> muj
     spec.option.timestep = options.timestep
     spec.option.iterations = options.iterations
     spec.option.ls_iterations = options.ls_iterations
-    spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    spec.option.integrator = INTEGRATORS[options.integrator]
     if options.sleep:
         spec.option.enableflags |= SLEEP_FLAG
     spec.compiler.autolimits = True
