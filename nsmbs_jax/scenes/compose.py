@@ -47,9 +47,10 @@ class SceneOptions:
     ``integrator`` is ``"implicitfast"`` (the default: joint damping and actuator velocity terms
     taken implicitly) or ``"euler"`` (semi-implicit Euler; MuJoCo still takes joint damping
     implicitly). On MuJoCo Warp the implicit stage is 18 % of a 512-world step (H100), but Euler
-    changes the physics a search sees: it loses the good grasp on 4 of the 14 fixtures (all four
-    Kuka scenes) and flips 15.5 % of the outcomes near the grasps (``benchmarks/solver_fidelity.py
-    --variant euler``; benchmarks/RESULTS.md, session 41), so it is there to measure, not to use.
+    changes the physics a search sees: it loses the good grasp on 4 of the 14 fixtures (Kuka with
+    the cube, gamepad, pin and sphere) and flips 15.5 % of the outcomes near the grasps
+    (``benchmarks/solver_fidelity.py --variant euler``; benchmarks/RESULTS.md, session 41), so it
+    is there to measure, not to use.
     """
 
     timestep: float = 0.005
