@@ -212,6 +212,22 @@ def test_moving_mean_matches_a_loop(x, w):
         np.testing.assert_allclose(moving_mean(np.full(n, 7.0), w), 7.0)
 
 
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.lists(st.floats(0, 100), min_size=6, max_size=6), min_size=1, max_size=5), st.integers(0, 8))
+def test_curve_band_is_the_smoothed_mean_and_std_cut_to_a_share(rows, w):
+    """The per-generation curve's band: the smoothed mean over seeds +- the smoothed std, cut to 0-100 %,
+    against a plain loop; it always holds the mean and never leaves the range a share can take."""
+    from nsmbs_jax.report.figures import curve_band, moving_mean
+    a = np.array(rows)
+    mean, lo, hi = curve_band(a, w)
+    m = moving_mean([np.mean(a[:, j]) for j in range(a.shape[1])], w)
+    sd = moving_mean([np.std(a[:, j]) for j in range(a.shape[1])], w)
+    np.testing.assert_allclose(mean, m, atol=1e-9)
+    np.testing.assert_allclose(lo, [max(0.0, x - y) for x, y in zip(m, sd)], atol=1e-9)
+    np.testing.assert_allclose(hi, [min(100.0, x + y) for x, y in zip(m, sd)], atol=1e-9)
+    assert (lo >= 0).all() and (hi <= 100).all() and (lo <= mean + 1e-9).all() and (mean <= hi + 1e-9).all()
+
+
 TOML = """
 robot = "kuka_iiwa14"
 object = "gamepad"

@@ -43,6 +43,16 @@ def moving_mean(x, w: int) -> np.ndarray:
     return np.convolve(x, k, mode="same") / np.convolve(np.ones_like(x), k, mode="same")
 
 
+def curve_band(a, w: int):
+    """Seeds' per-generation percentages ``a`` [seeds, generations] -> (mean, low, high): the moving
+    mean over ``w`` generations of the seeds' mean, and a band of one standard deviation over seeds
+    (smoothed alike) about it, cut to the 0-100 % a share can take (a wide spread between seeds
+    would otherwise draw a band below 0 %)."""
+    a = np.asarray(a, dtype=float)
+    mean, std = moving_mean(a.mean(0), w), moving_mean(a.std(0), w)
+    return mean, np.clip(mean - std, 0.0, 100.0), np.clip(mean + std, 0.0, 100.0)
+
+
 def _width(labels) -> float:
     """A figure width (inches, at least 4) that gives each of ``labels`` room for its longest line at 10 pt."""
     longest = max((len(line) for g in labels for line in g.split("\n")), default=0)
@@ -103,14 +113,13 @@ def report(dirs, out: str) -> list[str]:
         n = min(len(m) for m in mats)
         a = 100 * np.array([m[:n] for m in mats])
         w = max(1, n // 20)
-        mean = moving_mean(a.mean(0), w)
-        std = moving_mean(a.std(0), w)
+        mean, lo, hi = curve_band(a, w)
         x = np.arange(1, n + 1)
         ax.plot(x, mean, label=g.replace("\n", " "))
-        ax.fill_between(x, mean - std, mean + std, alpha=0.2)
+        ax.fill_between(x, lo, hi, alpha=0.2)
     ax.set_xlabel("generation")
     ax.set_ylabel("successful children (%)")
-    ax.set_title("Sample efficiency per generation")
+    ax.set_title("Sample efficiency per generation (mean over seeds, band ± 1 std)", fontsize=10)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
     save(fig, "sample_efficiency_per_generation.png")
