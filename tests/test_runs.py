@@ -92,6 +92,14 @@ def test_generation_touched_counts_each_seeds_touching_episodes(tmp_path):
     again = {seed: int(np.asarray(ev(genomes[seed]).touched).sum()) for seed in (0, 1)}
     assert first == again and all(0 < n < 12 for n in again.values())
     assert all(0 <= x["generation_touched"] <= 6 for x in lines if x["generation"] > 0)
+    # nsmbs report's curve of it: each later generation's touches over its 6 children, seed by seed
+    from nsmbs_jax.report.figures import load_run, report
+    want = {(0, x["seed"]): {} for x in lines}
+    for x in lines:
+        if x["generation"] > 0:
+            want[0, x["seed"]][x["generation"]] = x["generation_touched"] / 6
+    assert load_run(d)["touch_curves"] == want
+    assert any(p.endswith("touched_per_generation.png") for p in report([d], str(tmp_path / "rep")))
 
 
 def test_interrupt_then_resume_is_exact(reference, tmp_path):
@@ -192,7 +200,8 @@ def test_report(reference, tmp_path):
     from nsmbs_jax.report.figures import report
     paths = report([reference], str(tmp_path / "rep"))
     names = {os.path.basename(p) for p in paths}
-    assert {"coverage.png", "sample_efficiency.png", "sample_efficiency_per_generation.png", "table.md", "table.csv"} <= names
+    assert {"coverage.png", "sample_efficiency.png", "sample_efficiency_per_generation.png", "touched_per_generation.png",
+            "table.md", "table.csv"} <= names
     assert all(os.path.getsize(p) > 100 for p in paths)
 
 

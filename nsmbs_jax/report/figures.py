@@ -19,7 +19,7 @@ def load_run(d: str) -> dict:
         raise InputError(f"{d} is not a finished run directory (no summary.json)") from None
     except json.JSONDecodeError as exc:
         raise InputError(f"{d}/summary.json is corrupt: {exc}") from None
-    curves = defaultdict(dict)
+    curves, evals, touched = defaultdict(dict), defaultdict(dict), defaultdict(dict)
     mp = os.path.join(d, "metrics.jsonl")
     if os.path.exists(mp):
         with open(mp) as fh:
@@ -28,8 +28,16 @@ def load_run(d: str) -> dict:
                     m = json.loads(line)
                 except json.JSONDecodeError:
                     continue
-                curves[(m.get("variant", 0), m["seed"])][m["generation"]] = m["generation_sample_efficiency"]
-    return {"dir": d, "summary": summary, "curves": curves}
+                run = (m.get("variant", 0), m["seed"])
+                curves[run][m["generation"]] = m["generation_sample_efficiency"]
+                evals[run][m["generation"]] = m["evaluations"]
+                if "generation_touched" in m:  # records from session 41 on
+                    touched[run][m["generation"]] = m["generation_touched"]
+    # each generation's share of children whose hand touched the object: its touches over its evaluations
+    touch_curves = {run: {g: t / (evals[run][g] - evals[run][g - 1]) for g, t in c.items()
+                          if g > 0 and g - 1 in evals[run] and evals[run][g] > evals[run][g - 1]}
+                    for run, c in touched.items()}
+    return {"dir": d, "summary": summary, "curves": curves, "touch_curves": touch_curves}
 
 
 def moving_mean(x, w: int) -> np.ndarray:
@@ -101,28 +109,41 @@ def report(dirs, out: str) -> list[str]:
     boxplot(per_seed("sample_efficiency", 100), "Sample efficiency", "successful evaluations (%)", "sample_efficiency.png")
     boxplot(per_seed("first_success_generation"), "First success (successful runs only)", "generation", "first_success.png")
 
-    fig, ax = plt.subplots(figsize=(6, 3.6))
-    for g, rs in groups.items():
-        mats = []
-        for r in rs:
-            for seed, c in r["curves"].items():
-                gens = sorted(k for k in c if k > 0)
-                mats.append([c[k] for k in gens])
-        if not mats:
-            continue
-        n = min(len(m) for m in mats)
-        a = 100 * np.array([m[:n] for m in mats])
-        w = max(1, n // 20)
-        mean, lo, hi = curve_band(a, w)
-        x = np.arange(1, n + 1)
-        ax.plot(x, mean, label=g.replace("\n", " "))
-        ax.fill_between(x, lo, hi, alpha=0.2)
-    ax.set_xlabel("generation")
-    ax.set_ylabel("successful children (%)")
-    ax.set_title("Sample efficiency per generation (mean over seeds, band ± 1 std)", fontsize=10)
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=7)
-    save(fig, "sample_efficiency_per_generation.png")
+    def per_generation(key, ylabel, title, name):
+        """Mean over seeds of a per-generation share (``key``: "curves" or "touch_curves"), one line a group;
+        no figure when no run has the records."""
+        fig, ax = plt.subplots(figsize=(6, 3.6))
+        drawn = False
+        for g, rs in groups.items():
+            mats = []
+            for r in rs:
+                for seed, c in r[key].items():
+                    gens = sorted(k for k in c if k > 0)
+                    mats.append([c[k] for k in gens])
+            mats = [m for m in mats if m]
+            if not mats:
+                continue
+            n = min(len(m) for m in mats)
+            a = 100 * np.array([m[:n] for m in mats])
+            mean, lo, hi = curve_band(a, max(1, n // 20))
+            x = np.arange(1, n + 1)
+            ax.plot(x, mean, label=g.replace("\n", " "))
+            ax.fill_between(x, lo, hi, alpha=0.2)
+            drawn = True
+        if not drawn:
+            plt.close(fig)
+            return
+        ax.set_xlabel("generation")
+        ax.set_ylabel(ylabel)
+        ax.set_title(f"{title} (mean over seeds, band ± 1 std)", fontsize=10)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+        save(fig, name)
+
+    per_generation("curves", "successful children (%)", "Sample efficiency per generation",
+                   "sample_efficiency_per_generation.png")
+    per_generation("touch_curves", "children touching the object (%)", "Children that touch the object",
+                   "touched_per_generation.png")
 
     fig, ax = plt.subplots(figsize=(_width(groups), 3.4))
     rates = {g: 100 * np.mean([s["successes"] > 0 for r in rs for s in r["summary"]["seeds"]]) for g, rs in groups.items()}
