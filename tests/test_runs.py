@@ -145,6 +145,29 @@ def test_sweep_continues_a_directory_left_with_only_its_config(reference, tmp_pa
     same(contents(reference), contents(str(d)))
 
 
+def test_sweep_extends_a_shorter_run_and_refuses_another_config(reference, tmp_path):
+    """Re-running an experiment with more generations continues each run to them, as ``nsmbs resume
+    --generations`` would; a folder holding another configuration's run is named in a one-line error
+    before anything runs, and is left as it was."""
+    from nsmbs_jax import sweep
+    d = tmp_path / "sweep" / "kuka_iiwa14-gamepad-nsmbs"
+    shutil.copytree(reference, d)
+    before = contents(str(d))
+    for bad, field in ((small(seeds=3), "seeds"), (small(search=SearchConfig(mu=12, lam=6, k=4, archive_size=50,
+                                                                                 archive_add=3)), "search")):
+        with pytest.raises(InputError, match=f"holds a run of another configuration \\({field} differ"):
+            sweep([small(generations=6), bad] if field == "search" else [bad], str(tmp_path / "sweep"), progress=False)
+        same(before, contents(str(d)))
+    (s,) = sweep([small(generations=6)], str(tmp_path / "sweep"), progress=False)
+    assert s["generations"] == 6 and s["complete"]
+    e = str(tmp_path / "direct")
+    shutil.copytree(reference, e)
+    run(None, e, resume=True, generations=6, progress=False)
+    same(contents(e), contents(str(d)))
+    (s,) = sweep([small(generations=2)], str(tmp_path / "sweep"), progress=False)  # fewer: the run as it is
+    assert s["generations"] == 6
+
+
 def test_corrupt_checkpoint_falls_back(reference, tmp_path, capsys):
     d = str(tmp_path / "run")
     run(small(), d, progress=False, stop_after=3)

@@ -382,11 +382,38 @@ def _state_template(search, keys, hyper):
 def sweep(configs, out_dir: str, *, overwrite: bool = False, progress: bool = True) -> list[dict]:
     """Runs several configurations, each in ``out_dir/<robot>-<object>-<algo>``; returns the summaries.
 
-    Seeds of one configuration already run together (the runs axis of the search)."""
+    Seeds of one configuration already run together (the runs axis of the search). A directory that
+    already holds the configuration's run is continued, up to the configuration's generations if
+    that is more than the run's (the stored backend and threads are kept); one that holds a run of
+    another configuration is an error, before anything runs, unless ``overwrite``."""
     os.makedirs(out_dir, exist_ok=True)
-    out = []
+    plans = []
     for c in configs:
         d = os.path.join(out_dir, f"{c.robot}-{c.object}-{c.algo}")
         resume = os.path.isfile(os.path.join(d, "config.json")) and not overwrite
-        out.append(run(c, d, resume=resume, overwrite=overwrite, progress=progress))
-    return out
+        more = None
+        if resume:
+            stored = _stored_config(d)
+            differ = _differences(stored, c)
+            if differ:
+                raise InputError(f"{d} holds a run of another configuration ({', '.join(differ)} differ): "
+                                 f"pass overwrite (--overwrite) to replace it, or use another output folder")
+            more = c.generations if c.generations > stored.generations else None
+        plans.append((c, d, resume, more))
+    return [run(c, d, resume=resume, overwrite=overwrite, progress=progress, generations=more)
+            for c, d, resume, more in plans]
+
+
+def _stored_config(d: str) -> RunConfig:
+    try:
+        with open(os.path.join(d, "config.json")) as fh:
+            return RunConfig.from_stored(json.load(fh))
+    except json.JSONDecodeError as exc:
+        raise InputError(f"{d}/config.json is corrupt: {exc}") from None
+
+
+def _differences(stored: RunConfig, wanted: RunConfig) -> list[str]:
+    """Fields in which a wanted configuration differs from a directory's stored one, other than those a
+    continued run may change or keeps from the directory (generations, backend, threads)."""
+    a, b = stored.to_dict(), wanted.to_dict()
+    return [k for k in a if k not in ("generations", "backend", "threads") and a[k] != b.get(k)]
