@@ -260,6 +260,18 @@ def test_curve_band_is_the_smoothed_mean_and_std_cut_to_a_share(rows, w):
     assert (lo >= 0).all() and (hi <= 100).all() and (lo <= mean + 1e-9).all() and (mean <= hi + 1e-9).all()
 
 
+def test_aligned_curves_meet_on_the_generations_every_seed_has():
+    """A short run and a long one meet at the short one's end; a field recorded only from generation 3
+    (a run continued from older records) is drawn from there, at its own generation numbers."""
+    from nsmbs_jax.report.figures import aligned
+    x, a = aligned([{0: 9, 1: 0.1, 2: 0.2, 3: 0.3}, {0: 9, 1: 1.0, 2: 2.0}])
+    assert x.tolist() == [1, 2] and a.tolist() == [[0.1, 0.2], [1.0, 2.0]]
+    x, a = aligned([{3: 0.5, 4: 0.6}, {3: 0.7, 4: 0.8, 5: 0.9}, {}])
+    assert x.tolist() == [3, 4] and a.tolist() == [[0.5, 0.6], [0.7, 0.8]]
+    x, a = aligned([{0: 1.0}, {}])
+    assert x.size == 0 and a.size == 0
+
+
 TOML = """
 robot = "kuka_iiwa14"
 object = "gamepad"

@@ -61,6 +61,17 @@ def curve_band(a, w: int):
     return mean, np.clip(mean - std, 0.0, 100.0), np.clip(mean + std, 0.0, 100.0)
 
 
+def aligned(curves) -> tuple[np.ndarray, np.ndarray]:
+    """Per-seed curves (dicts generation -> value) -> (the generations after 0 that every curve has,
+    values [curves, those generations]). Runs of different lengths meet at the shortest; a run
+    continued from records without a field has that field only from where it was continued."""
+    cs = [c for c in curves if any(k > 0 for k in c)]
+    if not cs:
+        return np.zeros(0, int), np.zeros((0, 0))
+    x = np.array(sorted(set.intersection(*({k for k in c if k > 0} for c in cs))), dtype=int)
+    return x, np.array([[c[k] for k in x] for c in cs], dtype=float).reshape(len(cs), x.size)
+
+
 def _width(labels) -> float:
     """A figure width (inches, at least 4) that gives each of ``labels`` room for its longest line at 10 pt."""
     longest = max((len(line) for g in labels for line in g.split("\n")), default=0)
@@ -115,18 +126,11 @@ def report(dirs, out: str) -> list[str]:
         fig, ax = plt.subplots(figsize=(6, 3.6))
         drawn = False
         for g, rs in groups.items():
-            mats = []
-            for r in rs:
-                for seed, c in r[key].items():
-                    gens = sorted(k for k in c if k > 0)
-                    mats.append([c[k] for k in gens])
-            mats = [m for m in mats if m]
-            if not mats:
+            x, a = aligned([c for r in rs for c in r[key].values()])
+            if not x.size:
                 continue
-            n = min(len(m) for m in mats)
-            a = 100 * np.array([m[:n] for m in mats])
-            mean, lo, hi = curve_band(a, max(1, n // 20))
-            x = np.arange(1, n + 1)
+            a = 100 * a
+            mean, lo, hi = curve_band(a, max(1, x.size // 20))
             ax.plot(x, mean, label=g.replace("\n", " "))
             ax.fill_between(x, lo, hi, alpha=0.2)
             drawn = True
