@@ -46,8 +46,11 @@
 #       detcost what MuJoCo Warp's determinism costs (NSMBS_WARP_DETERMINISTIC in $DETS, default none all
 #             none all, one process each): the 10-seed generation, then physics at $WBATCHES with raw
 #       sweep the 10-seed, 1000-generation nsmbs run, resumed call after call (each stops it after $SWEEP_TIMEOUT s)
+#       late  a late generation at each solver pair in $LSOLVERS: the sweep's folder (.swp/sweep.tgz) resumed
+#             for $LGENS generations per pair, one process each, timing lines in $OUT/late.jsonl
 #       gsteps the episode rollout's steps a graph (NSMBS_WARP_GRAPH_STEPS in $GSTEPS): the 500 episodes alone
-#       streams the episode rollout's worlds in NSMBS_WARP_STREAMS parts, a CUDA stream each (k in $WSTREAMS):
+#       streams the episode rollout's worlds in NSMBS_WARP_STREAMS parts, a CUDA stream each (k in $WSTREAMS;
+#             session 41, H200: every k > 1 slower):
 #             the 500 episodes alone and the 10-seed generation, one process each; then physics at
 #             $WBATCHES with raw MuJoCo Warp in as many parts, for each k in $WSPHYS
 #       setup only the installs (and keeping .wpa's part for the next call)
@@ -325,9 +328,35 @@ PY
         --json "$OUT/streams_physics_$k.json" 2>&1 | quiet 3
     done
     ;;
+  late)
+    # what a late generation costs at each solver pair in $LSOLVERS (default 20 10 6 6 20 10, in that order,
+    # one process each): the sweep's run folder (.swp/sweep.tgz, or $LATE_TGZ), unpacked afresh for each
+    # pair with its config's solver caps set to the pair, resumed for $LGENS more generations (default 20)
+    # from its latest checkpoint; each resumed run's timing line (steady s a generation, chunk seconds)
+    # goes to $OUT/late.jsonl. A late population touches the object, so this is where the caps can matter.
+    T=${LATE_TGZ:-.swp/sweep.tgz}; [ -f "$T" ] || { echo "late: no $T (carry .swp)"; exit 2; }
+    a=(${LSOLVERS:-20 10 6 6 20 10})
+    for ((i = 0; i < ${#a[@]}; i += 2)); do
+      d=/tmp/late_$i; rm -rf $d; mkdir -p $d && tar -xzf "$T" -C $d
+      g=$(python3 - "$d" "${a[i]}" "${a[i+1]}" <<'PY'
+import json, os, sys
+d, it, ls = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+p = os.path.join(d, "config.json"); c = json.load(open(p))
+c["iterations"], c["ls_iterations"] = it, ls
+json.dump(c, open(p, "w"), indent=1)
+print(max(int(x) for x in os.listdir(os.path.join(d, "checkpoints"))))
+PY
+)
+      timeout ${LATE_TIMEOUT:-150} python3 -m nsmbs_jax.cli resume $d --generations $((g + ${LGENS:-20})) --quiet 2>&1 \
+        | grep -v -i "warning" | tail -2
+      python3 -c "import json,sys; t=json.loads(open('$d/timing.jsonl').readlines()[-1]); t['solver']='${a[i]}/${a[i+1]}'; print(json.dumps(t))" \
+        | tee -a "$OUT/late.jsonl"
+    done
+    keep_kernels
+    ;;
   setup)
     ;;
   *)
-    echo "unknown mode $1 (mjx, warp, wphys, wgraph, wcause, split, cli, chunks, stages, unroll, cputhreads, mjxbudget, repeat, episode, detcost, sweep, gsteps, streams, setup)"; exit 2
+    echo "unknown mode $1 (mjx, warp, wphys, wgraph, wcause, split, cli, chunks, stages, unroll, cputhreads, mjxbudget, repeat, episode, detcost, sweep, late, gsteps, streams, setup)"; exit 2
     ;;
 esac
