@@ -334,7 +334,14 @@ PY
     # pair with its config's solver caps set to the pair, resumed for $LGENS more generations (default 20)
     # from its latest checkpoint; each resumed run's timing line (steady s a generation, chunk seconds)
     # goes to $OUT/late.jsonl. A late population touches the object, so this is where the caps can matter.
-    T=${LATE_TGZ:-.swp/sweep.tgz}; [ -f "$T" ] || { echo "late: no $T (carry .swp)"; exit 2; }
+    # Without it, a sweep folder left in /tmp/sweep by an earlier `sweep` call on this warm machine
+    # (e.g. SWEEP_GENS=300) serves, from its latest checkpoint.
+    T=${LATE_TGZ:-.swp/sweep.tgz}
+    if [ ! -f "$T" ] && [ -f /tmp/sweep/config.json ]; then
+      (cd /tmp/sweep && tar -czf /tmp/sweep_late.tgz $(ls -A | grep -v '^checkpoints$') checkpoints/$(ls checkpoints | sort | tail -1))
+      T=/tmp/sweep_late.tgz
+    fi
+    [ -f "$T" ] || { echo "late: no $T (carry .swp) and no /tmp/sweep"; exit 2; }
     a=(${LSOLVERS:-20 10 6 6 20 10})
     for ((i = 0; i < ${#a[@]}; i += 2)); do
       d=/tmp/late_$i; rm -rf $d; mkdir -p $d && tar -xzf "$T" -C $d
