@@ -140,6 +140,15 @@ def _cmd_export(args):
     print(f"wrote {args.output}: " + ", ".join(f"{k}{list(v)}" for k, v in shapes.items()))
 
 
+def _cmd_clauses(args):
+    from .report.clauses import format_table, population_clauses
+
+    res = population_clauses(args.dir, args.generation, args.threads)
+    print(format_table(res))
+    if args.json:
+        write_json(args.json, res)
+
+
 def add_commands(sub):
     s = sub.add_parser("replay", help="render a repertoire entry or any genome headless (.mp4, .gif, .png strip)")
     s.add_argument("dir", nargs="?")
@@ -199,6 +208,13 @@ def add_commands(sub):
     s.add_argument("--generations", type=int, help="new target generation count")
     s.add_argument("--quiet", action="store_true")
     s.set_defaults(func=_cmd_resume)
+
+    s = sub.add_parser("clauses", help="which clause of the success test a run's population fails, seed by seed")
+    s.add_argument("dir")
+    s.add_argument("--generation", type=int, help="checkpoint to read the population from (default: the latest)")
+    s.add_argument("--threads", type=int)
+    s.add_argument("--json", help="also write the shares here")
+    s.set_defaults(func=_cmd_clauses)
 
     s = sub.add_parser("report", help="figures and tables from one or more run directories")
     s.add_argument("dirs", nargs="+")

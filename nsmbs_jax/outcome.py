@@ -58,25 +58,51 @@ def style_of(parts):
     return jnp.where(handle, 1, jnp.where(inner & outer, 2, jnp.where(inner, 4, jnp.where(any_part, 3, 0))))
 
 
-def episode_outcome(rec, t_grasp, n_steps: int, dt: float, has_parts: bool):
-    """Outcome of one episode; ``rec`` holds per-step arrays [N, ...] (N = T + hold steps)."""
+# the success test's clauses (SPEC §5), in the order :func:`success_clauses` gives them; success is all of
+# the first five, and the ``end_*`` parts make up ``held_at_end``
+CLAUSES = ("valid", "touch_at_close", "rest_at_close", "held_at_end", "held_after_hold")
+END_PARTS = ("end_object_off_table", "end_object_off_floor", "end_robot_off_table", "end_gripper_touches",
+             "end_penetration_ok")
+
+
+def success_clauses(rec, t_grasp, n_steps: int, dt: float) -> dict:
+    """The grasp-success test of one episode clause by clause (``rec`` per-step arrays [N, ...]):
+    ``valid`` (finite, no self-contact), ``touch_at_close`` (the gripper touches the object at
+    t_grasp or first within ``TOUCH_WINDOW_S`` after), ``rest_at_close`` (the object on the table at
+    t_grasp), ``held_at_end`` (at the motion's last step the object off table and floor, the robot off
+    the table, the gripper on the object, penetration within ``PEN_MAX``; each part also given as
+    ``end_*``) and ``held_after_hold`` (the same after the frozen hold). Success is the first five
+    together; ``touched`` (any touch during the motion, b2's eligibility) comes along."""
     N = rec.touch.shape[0]
     T = n_steps
     last, end = T - 1, N - 1
-    valid = rec.finite.all() & ~rec.self_contact.any()
-    touch_T = rec.touch[:T]
-    t_touch = _first(touch_T)
-    touched = t_touch >= 0
     tg = jnp.clip(t_grasp, 0, T - 1)
     t_after = _first(rec.touch, tg)
     window = int(round(TOUCH_WINDOW_S / dt))
-    clause_touch = rec.touch[tg] | ((t_after >= 0) & (t_after - tg <= window))
-    clause_rest = rec.obj_table[tg]
 
-    def held(k):
-        return (~rec.obj_table[k]) & (~rec.obj_floor[k]) & (~rec.robot_table[k]) & rec.touch[k] & (rec.pen[k] <= PEN_MAX)
+    def parts(k):
+        return (~rec.obj_table[k], ~rec.obj_floor[k], ~rec.robot_table[k], rec.touch[k], rec.pen[k] <= PEN_MAX)
 
-    success = valid & clause_touch & clause_rest & held(last) & held(end)
+    at_end = parts(last)
+    c = {"valid": rec.finite.all() & ~rec.self_contact.any(),
+         "touch_at_close": rec.touch[tg] | ((t_after >= 0) & (t_after - tg <= window)),
+         "rest_at_close": rec.obj_table[tg],
+         "held_at_end": jnp.stack(at_end).all(),
+         "held_after_hold": jnp.stack(parts(end)).all(),
+         "touched": rec.touch[:T].any()}
+    c.update(zip(END_PARTS, at_end))
+    return c
+
+
+def episode_outcome(rec, t_grasp, n_steps: int, dt: float, has_parts: bool):
+    """Outcome of one episode; ``rec`` holds per-step arrays [N, ...] (N = T + hold steps)."""
+    T = n_steps
+    last = T - 1
+    c = success_clauses(rec, t_grasp, n_steps, dt)
+    valid = c["valid"]
+    t_touch = _first(rec.touch[:T])
+    touched = t_touch >= 0
+    success = jnp.stack([c[k] for k in CLAUSES]).all()
     p0 = rec.obj_pos[0]
     b1 = jnp.clip(jnp.array([rec.obj_pos[last, 0] - p0[0], rec.obj_pos[last, 1] - p0[1],
                              rec.obj_pos[last, 2] - p0[2] + B1_Z_OFFSET]), B1_LOW, B1_HIGH)
@@ -92,6 +118,11 @@ def episode_outcome(rec, t_grasp, n_steps: int, dt: float, has_parts: bool):
     return Outcome(components=comps, masks=masks, success=success, valid=valid, energy=energy,
                    t_touch=t_touch.astype(jnp.int32), t_grasp=t_grasp.astype(jnp.int32), style=style.astype(jnp.int32),
                    touched=touched & valid)
+
+
+def batch_clauses(rec, t_grasp, n_steps: int, dt: float) -> dict:
+    """vmap of :func:`success_clauses` over the batch axis: name -> [B] booleans."""
+    return jax.vmap(lambda r, tg: success_clauses(r, tg, n_steps, dt))(rec, t_grasp)
 
 
 def batch_outcome(rec, t_grasp, n_steps: int, dt: float, has_parts: bool) -> Outcome:

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from nsmbs_jax.outcome import STYLES, canonical_quat, episode_outcome, style_of
+from nsmbs_jax.outcome import CLAUSES, END_PARTS, STYLES, canonical_quat, episode_outcome, style_of, success_clauses
 from nsmbs_jax.rollout.record import Record
 
 T, HOLD, DT = 400, 100, 0.01
@@ -64,11 +64,23 @@ def test_each_clause_alone_breaks_success(clause):
         r["finite"][300:] = False
     o = outcome(r)
     assert not bool(o.success)
+    # nsmbs clauses names the one clause (and end part) that fails
+    c = success_clauses(Record(**{k: jnp.asarray(v) for k, v in r.items()}), jnp.asarray(TG), T, DT)
+    failing = {k for k in (*CLAUSES, *END_PARTS) if not bool(c[k])}
+    assert failing == {"late_touch": {"touch_at_close"}, "not_on_table": {"rest_at_close"},
+                       "dropped_in_hold": {"held_after_hold"}, "deep_penetration": {"held_at_end", "end_penetration_ok"},
+                       "robot_on_table": {"held_after_hold"}, "on_floor": {"held_at_end", "end_object_off_floor"},
+                       "self_collision": {"valid"}, "non_finite": {"valid"}}[clause]
     m = np.asarray(o.masks).tolist()
     if clause in ("self_collision", "non_finite"):
         assert not bool(o.valid) and m == [False] * 4
     else:
         assert m == [True, True, False, False]
+
+
+def test_good_record_passes_every_clause():
+    c = success_clauses(Record(**{k: jnp.asarray(v) for k, v in good_record().items()}), jnp.asarray(TG), T, DT)
+    assert all(bool(c[k]) for k in (*CLAUSES, *END_PARTS, "touched"))
 
 
 def test_touch_within_window_and_already_touched():

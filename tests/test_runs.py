@@ -100,6 +100,19 @@ def test_generation_touched_counts_each_seeds_touching_episodes(tmp_path):
             want[0, x["seed"]][x["generation"]] = x["generation_touched"] / 6
     assert load_run(d)["touch_curves"] == want
     assert any(p.endswith("touched_per_generation.png") for p in report([d], str(tmp_path / "rep")))
+    # nsmbs clauses on the same run: generation 0's population (12 a seed), touched as counted above
+    from nsmbs_jax.cli import main
+    from nsmbs_jax.report.clauses import population_clauses
+    res = population_clauses(d, generation=0, threads=2)
+    assert res["generation"] == 0 and list(res["seeds"]) == [0, 1]
+    assert {s: round(12 * v["touched"]) for s, v in res["seeds"].items()} == first
+    assert all(0 <= v <= 1 for row in res["seeds"].values() for v in row.values())
+    js = tmp_path / "clauses.json"
+    assert main(["clauses", d, "--json", str(js)]) == 0 and json.load(open(js))["generation"] == 2
+    with pytest.raises(InputError, match="has no checkpoint of generation 1 \\(it has 0, 2\\)"):
+        population_clauses(d, generation=1)
+    with pytest.raises(InputError, match="is not a run directory"):
+        population_clauses(str(tmp_path))
 
 
 def test_interrupt_then_resume_is_exact(reference, tmp_path):
