@@ -8,7 +8,6 @@ touch when the gripper closes, the object resting then, or a hold at the end.
 """
 from __future__ import annotations
 
-import json
 import os
 
 import numpy as np
@@ -18,19 +17,16 @@ from ..errors import InputError
 
 def population_clauses(run_dir: str, generation: int | None = None, threads: int | None = None) -> dict:
     """Share of a checkpoint's population passing each clause: ``{"generation", "robot", "object",
-    "clauses": [names], "seeds": {seed: {name: share}}, "all": {name: share}}``; the shares of
-    ``success`` equal the evaluator's own successes (checked)."""
+    "clauses": [names], "seeds": {seed: {name: share}}, "all": {name: share}}``. The population is
+    evaluated once, for its per-step records."""
     import jax
 
     from ..evaluate import make_evaluator
     from ..outcome import CLAUSES, END_PARTS, batch_clauses
-    from ..runs import RunConfig, checkpoint
+    from ..runs import checkpoint
+    from ..runs.runner import stored_config
 
-    try:
-        with open(os.path.join(run_dir, "config.json")) as fh:
-            cfg = RunConfig.from_stored(json.load(fh))
-    except FileNotFoundError:
-        raise InputError(f"{run_dir} is not a run directory (no config.json)") from None
+    cfg = stored_config(run_dir)
     ck = os.path.join(run_dir, "checkpoints")
     have = checkpoint.available(ck) if os.path.isdir(ck) else []
     if not have:
@@ -45,9 +41,7 @@ def population_clauses(run_dir: str, generation: int | None = None, threads: int
     flat = genomes.reshape(R * mu, -1)
     rec, tg = ev.records(flat)
     c = jax.device_get(batch_clauses(rec, np.asarray(tg), ev.scene.n_steps, ev.scene.options.timestep))
-    success = np.stack([c[k] for k in CLAUSES]).all(0)
-    if not np.array_equal(success, np.asarray(ev(flat).success)):
-        raise RuntimeError("the clauses disagree with the evaluator's success")  # a bug, not bad input
+    success = np.stack([c[k] for k in CLAUSES]).all(0)  # what episode_outcome's success is built from
     names = [*CLAUSES, "success", "touched", *END_PARTS]
     c = {**c, "success": success}
     seeds = cfg.seed + np.arange(R) % cfg.seeds

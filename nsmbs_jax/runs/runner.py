@@ -123,8 +123,7 @@ def run(config: RunConfig, out_dir: str, *, resume: bool = False, overwrite: boo
     _prepare_dir(out_dir, resume, overwrite)
     cfg_path = os.path.join(out_dir, "config.json")
     if resume:
-        with open(cfg_path) as fh:
-            config = RunConfig.from_stored(json.load(fh))
+        config = stored_config(out_dir)
         if generations is not None:
             import dataclasses
             if generations < 0:
@@ -393,7 +392,7 @@ def sweep(configs, out_dir: str, *, overwrite: bool = False, progress: bool = Tr
         resume = os.path.isfile(os.path.join(d, "config.json")) and not overwrite
         more = None
         if resume:
-            stored = _stored_config(d)
+            stored = stored_config(d)
             differ = _differences(stored, c)
             if differ:
                 raise InputError(f"{d} holds a run of another configuration ({', '.join(differ)} differ): "
@@ -404,10 +403,13 @@ def sweep(configs, out_dir: str, *, overwrite: bool = False, progress: bool = Tr
             for c, d, resume, more in plans]
 
 
-def _stored_config(d: str) -> RunConfig:
+def stored_config(d: str) -> RunConfig:
+    """The configuration a run directory holds (its ``config.json``)."""
     try:
         with open(os.path.join(d, "config.json")) as fh:
             return RunConfig.from_stored(json.load(fh))
+    except FileNotFoundError:
+        raise InputError(f"{d} is not a run directory (no config.json)") from None
     except json.JSONDecodeError as exc:
         raise InputError(f"{d}/config.json is corrupt: {exc}") from None
 
