@@ -11,7 +11,7 @@ It reads the population that a run directory checkpointed at each listed generat
 (``--per-seed`` genomes of every seed; default: every checkpoint it kept, which is its newest few,
 so give a short run of the same config too for the early generations: a native run repeats bit
 for bit), replays each genome's episode with MuJoCo's C step on the
-awake scene model (sleeping off, as on the GPU backends) and the evaluator's own controls, and
+scene model the GPU backends run (``warp_model``: sleeping off, box-box as in C) and the evaluator's own controls, and
 reports per generation:
   - ``ncon_mean`` and ``nefc_mean``: contacts and constraint rows a world carries, averaged over steps;
   - ``niter_mean``: solver iterations a world needs, averaged over steps;
@@ -100,7 +100,7 @@ def main(argv=None):
     from nsmbs_jax.errors import InputError
     from nsmbs_jax.evaluate import make_evaluator
     from nsmbs_jax.runs import RunConfig, checkpoint
-    from nsmbs_jax.scenes import awake
+    from nsmbs_jax.rollout.warp_backend import warp_model
 
     if a.per_seed < 1:
         raise InputError(f"--per-seed must be >= 1, got {a.per_seed}")
@@ -124,7 +124,7 @@ def main(argv=None):
     ev = make_evaluator(cfg.robot, cfg.object, "native", threads=1, interpolation=cfg.interpolation,
                         options=cfg.scene_options())
     sc = ev.scene
-    m = awake(sc.model)
+    m = warp_model(sc.model)
     d = mujoco.MjData(m)
     rows = []
     for g, ck in todo:

@@ -53,6 +53,8 @@
 #             session 41, H200: every k > 1 slower):
 #             the 500 episodes alone and the 10-seed generation, one process each; then physics at
 #             $WBATCHES with raw MuJoCo Warp in as many parts, for each k in $WSPHYS
+#       boxbox MuJoCo Warp's box-box collider (NSMBS_WARP_BOX_BOX in $BOXBOX, default gjk primitive): the
+#             10-seed rollout and generation, the sweep's folder resumed (late), physics at $WBATCHES with raw
 #       setup only the installs (and keeping .wpa's part for the next call)
 # Each part has its own timeout (env *_TIMEOUT) so that a call ends inside the device's 600 s.
 set -u
@@ -192,7 +194,7 @@ print(min(r, key=lambda x: x['ms_per_step'])['step_io'] if r else '')" 2>/dev/nu
     ;;
   stages)
     timeout ${STAGES_TIMEOUT:-400} python3 benchmarks/warp_stages.py --batches ${SBATCHES:-512 4096} --replays ${REPLAYS:-200} \
-      --rounds ${ROUNDS:-3} 2>&1 | grep '^{\|rror' | tee -a "$OUT/stages.jsonl"
+      --rounds ${ROUNDS:-3} ${SONLY:+--only $SONLY} 2>&1 | grep '^{\|rror' | tee -a "$OUT/stages.jsonl"
     keep_kernels
     ;;
   unroll)
@@ -356,14 +358,28 @@ PY
 )
       timeout ${LATE_TIMEOUT:-150} python3 -m nsmbs_jax.cli resume $d --generations $((g + ${LGENS:-20})) --quiet 2>&1 \
         | grep -v -i "warning" | tail -2
-      python3 -c "import json,sys; t=json.loads(open('$d/timing.jsonl').readlines()[-1]); t['solver']='${a[i]}/${a[i+1]}'; print(json.dumps(t))" \
+      python3 -c "import json,sys; t=json.loads(open('$d/timing.jsonl').readlines()[-1]); t['solver']='${a[i]}/${a[i+1]}'; t['box_box']='${NSMBS_WARP_BOX_BOX:-primitive}'; print(json.dumps(t))" \
         | tee -a "$OUT/late.jsonl"
+    done
+    keep_kernels
+    ;;
+  boxbox)
+    # MuJoCo Warp's box-box collider (NSMBS_WARP_BOX_BOX: primitive, the default since session 42, is
+    # MuJoCo's box-box routine as in C; gjk is MuJoCo Warp's own default), each value of $BOXBOX in that
+    # order (default gjk primitive): the 10-seed rollout and generation from the initial population,
+    # one process each; the sweep's generation-1000 folder resumed for $LGENS generations (late, 20/10);
+    # physics at $WBATCHES (default 512) with raw MuJoCo Warp, which runs the same collider
+    PV_TIMEOUT=${BB_TIMEOUT:-150} per_value NSMBS_WARP_BOX_BOX "${BOXBOX:-gjk primitive}" "rollout generation" boxbox.jsonl
+    for v in ${BOXBOX:-gjk primitive}; do NSMBS_WARP_BOX_BOX=$v LSOLVERS="20 10" bash "$0" late; done
+    for v in ${BOXBOX:-gjk primitive}; do
+      NSMBS_WARP_BOX_BOX=$v timeout ${WPHYS_TIMEOUT:-150} $B --backends warp --batches ${WBATCHES:-512} --solver 20 10 \
+        --json "$OUT/boxbox_physics_$v.json" 2>&1 | quiet 3
     done
     keep_kernels
     ;;
   setup)
     ;;
   *)
-    echo "unknown mode $1 (mjx, warp, wphys, wgraph, wcause, split, cli, chunks, stages, unroll, cputhreads, mjxbudget, repeat, episode, detcost, sweep, late, gsteps, streams, setup)"; exit 2
+    echo "unknown mode $1 (mjx, warp, wphys, wgraph, wcause, split, cli, chunks, stages, unroll, cputhreads, mjxbudget, repeat, episode, detcost, sweep, late, gsteps, streams, boxbox, setup)"; exit 2
     ;;
 esac

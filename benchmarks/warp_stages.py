@@ -31,8 +31,8 @@ import warp as wp
 
 from nsmbs_jax.bench import alternating
 from nsmbs_jax.evaluate import make_evaluator
-from nsmbs_jax.scenes.compose import SLEEP_FLAG, awake
-from nsmbs_jax.rollout.warp_backend import constraint_budget
+from nsmbs_jax.scenes.compose import SLEEP_FLAG
+from nsmbs_jax.rollout.warp_backend import constraint_budget, warp_model
 
 
 @wp.kernel
@@ -73,6 +73,10 @@ def _variants(base):
     v = {
         "unchanged": (None, None),
         "no contacts (bound)": (off(D.mjDSBL_CONTACT), None),
+        # the step runs box-box pairs through MuJoCo's box-box routine, as C does (native CCD off,
+        # scenes.device_model); MuJoCo Warp's own default collides them by GJK/EPA
+        "box-box by GJK (MuJoCo Warp's default)": (
+            lambda m: setattr(m.opt, "disableflags", m.opt.disableflags & ~int(D.mjDSBL_NATIVECCD)), None),
         "no constraints (bound)": (off(D.mjDSBL_CONSTRAINT), None),
         "solver 1/1": (mj(iterations=1, ls_iterations=1), None),
         "solver 6/6": (mj(iterations=6, ls_iterations=6), None),
@@ -110,7 +114,7 @@ class World:
     """B worlds of one model variant, stepped ``settle`` steps into the episode."""
 
     def __init__(self, scene, ctrl, before=None, after=None, settle=300, model=None):
-        m = awake(model or scene.model)  # a copy, sleeping off as in the warp backend
+        m = warp_model(model or scene.model)  # a copy, as the warp backend makes it
         if before:
             before(m)
         B, N, nu = ctrl.shape
@@ -166,7 +170,7 @@ def main():
     p.add_argument("--settle", type=int, default=300)
     p.add_argument("--replays", type=int, default=200)
     p.add_argument("--rounds", type=int, default=3)
-    p.add_argument("--only", nargs="*", help="variant names to time (default: all)")
+    p.add_argument("--only", nargs="*", help="time only the variants whose names hold one of these words (default: all)")
     a = p.parse_args()
     ev = make_evaluator(*a.scene.split("/"), "native", threads=1)
     dev = str(wp.get_device())
@@ -194,7 +198,7 @@ def main():
         ref_graph = stages["step"]
         print(json.dumps({"batch": B, "variant": "unchanged", "kernels": ref_graph[1], "counts": base.counts}), flush=True)
         for name, change in _variants(ev.scene.model).items():
-            if name == "unchanged" or (a.only and name not in a.only):
+            if name == "unchanged" or (a.only and not any(w.lower() in name.lower() for w in a.only)):
                 continue
             before, after = (None, None) if change == "sensors" else change
             try:
@@ -206,12 +210,17 @@ def main():
                 print(json.dumps({"batch": B, "variant": name, "error": str(exc).splitlines()[0][:200]}), flush=True)
                 continue
             gr = world.graph(world.step)
+            # against a fresh unchanged world settled alike: the first one's state has moved on by every
+            # replay timed so far, and a later point of the episode costs more (session 42: six variants
+            # that change nothing a step runs all read about 1.18x faster than that world)
+            same = World(ev.scene, ctrl, settle=a.settle)
+            ref_graph = same.graph(same.step)
             ref, t = alternating([timer(ref_graph[0], a.replays), timer(gr[0], a.replays)], a.rounds)
             print(json.dumps({"batch": B, "variant": name, "ms": 1e3 * statistics.median(t) / a.replays,
                               "unchanged_ms": 1e3 * statistics.median(ref) / a.replays, "kernels": gr[1],
                               "ratio_to_unchanged": statistics.median(r / x for r, x in zip(ref, t)),
                               "counts": world.counts, "setup_s": setup_s}), flush=True)
-            del world, gr
+            del world, gr, same, ref_graph
 
 
 if __name__ == "__main__":

@@ -256,3 +256,20 @@ def test_contacts_over_run_warp_engine():
     assert touch[0].mean() > 0.1 and abs(touch[0].mean() - c_touch.mean()) < 0.02
     assert abs(int(np.argmax(touch[0] > 0)) - int(np.argmax(c_touch > 0))) <= 5
     assert not touch[1].any()
+
+
+def test_warp_parity_tiny(tmp_path):
+    """The warp/native parity benchmark on the Kuka + cube fixtures alone (Warp's CPU device): the good
+    grasp and the near miss keep native's outcomes with the object within 5 mm, its row names the
+    collider it ran, and an unknown fixture is a one-line error."""
+    pytest.importorskip("warp", reason="needs warp-lang (in the test extra)")
+    sys.path.insert(0, os.path.join(ROOT, "benchmarks"))
+    from warp_parity import main
+    from nsmbs_jax.errors import InputError
+    js = tmp_path / "p.json"
+    assert main(["--fixtures", "kuka_iiwa14/cube", "--neighbours", "0", "--json", str(js)]) == 0
+    (row,) = json.load(open(js))
+    assert row["box_box"] == "primitive" and row["episodes"] == 2 and row["flips"] == 0
+    assert row["native_success"] == [True, False] and max(row["b1_diff_mm"]) < 5
+    with pytest.raises(InputError, match="no fixture kuka_iiwa14/teapot"):
+        main(["--fixtures", "kuka_iiwa14/teapot"])

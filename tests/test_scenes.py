@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from nsmbs_jax.errors import InputError
-from nsmbs_jax.scenes import OBJECTS, ROBOTS, SceneOptions, awake, build_scene, candidate_pairs, get_robot, sleeps
+from nsmbs_jax.scenes import OBJECTS, ROBOTS, SceneOptions, awake, build_scene, candidate_pairs, device_model, get_robot, sleeps
 from nsmbs_jax.scenes.urdf_import import import_urdf, load_urdf
 
 SCENES = list(itertools.product(ROBOTS, OBJECTS))
@@ -209,3 +209,33 @@ def test_listing_pairs_of_an_unnamed_geom_is_refused():
     spec = mujoco.MjSpec.from_string(PILE.replace('name="b_sph" ', ""))
     with pytest.raises(ValueError, match="has no name"):
         list_contact_pairs(spec, spec.compile())
+
+
+@pytest.mark.parametrize("key", ["kuka_iiwa14/cube", "baxter/gamepad"])
+def test_device_model_changes_nothing_in_c(key):
+    """``device_model`` turns sleeping off and native CCD off (MuJoCo Warp then collides box with box
+    by MuJoCo's box-box routine). C always uses that routine, and these scenes have no pair that C
+    sends to GJK, so in C the good grasp's episode is bit for bit the one with sleeping off alone; the
+    scene's own model is left unchanged, and ``gjk`` or an unknown collider behave as documented."""
+    import copy
+    from mujoco import rollout
+    from helpers import evaluator, fixture_genomes
+    ev = evaluator(*key.split("/"), "native")
+    m = ev.scene.model
+    off = int(mujoco.mjtDisableBit.mjDSBL_NATIVECCD)
+    dev, plain = device_model(m), awake(m)
+    assert dev.opt.disableflags & off and not plain.opt.disableflags & off and not m.opt.disableflags & off
+    assert not sleeps(dev) and not device_model(m, "gjk").opt.disableflags & off
+    with pytest.raises(InputError, match="box-box collider 'mpr' is not one of primitive, gjk"):
+        device_model(m, "mpr")
+    ctrl = np.asarray(ev.controls(fixture_genomes(key)[:1])[0], np.float64)
+    kind = mujoco.mjtState.mjSTATE_FULLPHYSICS
+    states = []
+    for model in (plain, dev):
+        d = mujoco.MjData(model)
+        ev.scene.reset(d)
+        mujoco.mj_forward(model, d)
+        s0 = np.empty(mujoco.mj_stateSize(model, kind))
+        mujoco.mj_getState(model, d, s0, kind)
+        states.append(rollout.rollout(copy.copy(model), mujoco.MjData(model), s0[None], ctrl)[0])
+    assert np.abs(states[0]).max() > 0 and np.array_equal(states[0], states[1])

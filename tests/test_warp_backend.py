@@ -23,16 +23,39 @@ from nsmbs_jax.rollout import sensors, warp_backend  # noqa: E402
 @pytest.mark.timeout(900)
 @pytest.mark.parametrize("key", ["kuka_iiwa14/cube", "baxter/mug"])
 def test_warp_fixture_agrees_with_native(key):
-    """Same success/failure as native on the known-good grasp and its near miss, the object's final
-    position within 5 mm, and (mug) the same grasp style."""
+    """Same success/failure as native on the known-good grasp, its near miss and six neighbours of the
+    grasp (noise 0.01, where outcomes flip most easily), the object's final position within 5 mm on
+    the two fixtures, and (mug) the same grasp style. The neighbours hold because box-box pairs go
+    through MuJoCo's box-box routine as in C (``scenes.device_model``): with MuJoCo Warp's GJK
+    default, one Kuka + cube and two Baxter + mug neighbours flipped (RESULTS.md, session 42)."""
     r, o = key.split("/")
-    g = fixture_genomes(key)
+    f = fixture_genomes(key)
+    near = np.clip(f[0] + 0.01 * np.random.default_rng(0).normal(size=(6, f.shape[1])), -1, 1)
+    g = np.concatenate([f, near]).astype(np.float32)
     nat = evaluator(r, o, "native")(g)
     wp = evaluator(r, o, "warp")(g)
-    assert np.asarray(wp.success).tolist() == np.asarray(nat.success).tolist() == [True, False]
+    assert np.asarray(nat.success)[:2].tolist() == [True, False]
+    assert np.asarray(wp.success).tolist() == np.asarray(nat.success).tolist()
     assert bool(wp.touched[1]) == FIXTURES[key]["near_miss_touches"]
-    np.testing.assert_allclose(np.asarray(wp.components[:, :3]), np.asarray(nat.components[:, :3]), atol=0.005)
+    np.testing.assert_allclose(np.asarray(wp.components[:2, :3]), np.asarray(nat.components[:2, :3]), atol=0.005)
     np.testing.assert_array_equal(np.asarray(wp.style), np.asarray(nat.style))
+
+
+def test_box_box_collider_from_the_environment(monkeypatch):
+    """Every MuJoCo Warp model here turns native CCD off, so box-box pairs take MuJoCo's box-box
+    routine; ``NSMBS_WARP_BOX_BOX=gjk`` keeps MuJoCo Warp's default, anything else is a one-line error."""
+    import mujoco
+    from nsmbs_jax.errors import InputError
+    scene = evaluator("kuka_iiwa14", "cube", "native").scene
+    off = int(mujoco.mjtDisableBit.mjDSBL_NATIVECCD)
+    monkeypatch.delenv("NSMBS_WARP_BOX_BOX", raising=False)
+    assert warp_backend.warp_model(scene.model).opt.disableflags & off
+    monkeypatch.setenv("NSMBS_WARP_BOX_BOX", "GJK")
+    assert not warp_backend.warp_model(scene.model).opt.disableflags & off
+    monkeypatch.setenv("NSMBS_WARP_BOX_BOX", "libccd")
+    with pytest.raises(InputError, match="NSMBS_WARP_BOX_BOX=libccd is not one of primitive, gjk"):
+        warp_backend.warp_model(scene.model)
+    assert not scene.model.opt.disableflags & off  # the scene itself is left as it was
 
 
 def test_contact_overflow_makes_the_episode_unstable():
@@ -134,14 +157,13 @@ def test_determinism_from_the_environment(monkeypatch):
 def test_deterministic_warp_gives_the_same_episodes(monkeypatch):
     """With every determinism part on, both rollouts' models carry the bits and the episodes are the
     default's (sorting contacts may change the order of float sums, so within float32 noise)."""
-    from nsmbs_jax.scenes import awake
     ev = evaluator("kuka_iiwa14", "cube", "native")
     ctrl, _ = ev._controls(jnp.asarray(fixture_genomes("kuka_iiwa14/cube")))
     ctrl = ctrl[:, :80]
     monkeypatch.delenv("NSMBS_WARP_ROLLOUT", raising=False)
     a = jax.jit(warp_backend.make_batch_rollout(ev.scene, 2))(ctrl)
     monkeypatch.setenv("NSMBS_WARP_DETERMINISTIC", "all")
-    m = awake(sensors.sensor_model(ev.scene))  # as put_scene runs it
+    m = warp_backend.warp_model(sensors.sensor_model(ev.scene))  # as put_scene runs it
     assert int(warp_backend.put_model(m).opt._impl.deterministic) == warp_backend.determinism() == 7
     monkeypatch.setattr(warp_backend, "_episode_rollout", warp_backend._episode_rollout.__wrapped__)  # a new runner
     made = []
@@ -273,9 +295,9 @@ def test_solver_iteration_cap_is_not_an_overflow(monkeypatch):
     finite. The raw bits are checked to be set, so the test cannot pass vacuously."""
     from mujoco import mjx
 
-    from nsmbs_jax.scenes import SceneOptions, awake, build_scene
+    from nsmbs_jax.scenes import SceneOptions, build_scene
     scene = build_scene("kuka_iiwa14", "cube", SceneOptions(iterations=1, ls_iterations=1))
-    m = awake(sensors.sensor_model(scene))  # as put_scene runs it
+    m = warp_backend.warp_model(sensors.sensor_model(scene))  # as put_scene runs it
     m.opt.tolerance = 0.0
     mx = warp_backend.put_model(m)
     monkeypatch.setattr(warp_backend, "put_scene", lambda s: (m, mx))

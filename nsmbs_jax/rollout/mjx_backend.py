@@ -18,7 +18,7 @@ from .record import Record, contact_flags
 
 
 def mjx_model(scene) -> mujoco.MjModel:
-    """The MjModel that MJX steps: the scene's, with sleeping off (``scenes.awake``) and MJX's
+    """The MjModel that MJX steps: the scene's, as the device gets it (``scenes.device_model``: sleeping off) and MJX's
     ``max_contact_points`` set to ``Scene.contact_budget``.
 
     Without it, MJX's JAX implementation gives every contact point that every candidate geom pair
@@ -29,10 +29,10 @@ def mjx_model(scene) -> mujoco.MjModel:
     that many are active the physics is the same (up to the order of the sums). A step where the
     budget may have dropped an active contact is caught by :func:`budget_full`. The speed it buys:
     ``benchmarks/mjx_budget.py`` (RESULTS.md, session 22)."""
-    from ..scenes import awake
+    from ..scenes import device_model
     spec = scene.spec.copy()
     spec.add_numeric(name="max_contact_points", data=[scene.contact_budget])
-    return awake(spec.compile())
+    return device_model(spec.compile())
 
 
 def capped_ends(scene, d0=None) -> np.ndarray:

@@ -29,7 +29,7 @@ import os
 import jax
 import jax.numpy as jnp
 
-from ..scenes import awake
+from ..scenes.compose import BOX_BOX, device_model
 from . import sensors
 from .record import Record
 
@@ -127,6 +127,23 @@ def world_streams() -> int:
     overlap: a 10-seed generation of 500 worlds took 0.81 s in one part and 0.89, 1.02 and 1.14 s in
     2, 4 and 8 (benchmarks/RESULTS.md, session 41). No value depends on it."""
     return _steps_from_env("NSMBS_WARP_STREAMS", 1, 16, what="streams")
+
+
+def box_box() -> str:
+    """The box-box collider of every MuJoCo Warp model here (``NSMBS_WARP_BOX_BOX``, default
+    ``primitive``: MuJoCo's box-box routine, as the native backend's C uses; ``gjk`` is MuJoCo Warp's
+    default, kept to time and compare; :func:`~nsmbs_jax.scenes.compose.device_model`)."""
+    v = os.environ.get("NSMBS_WARP_BOX_BOX", "primitive").lower()
+    if v not in BOX_BOX:
+        from ..errors import InputError
+        raise InputError(f"NSMBS_WARP_BOX_BOX={v} is not one of {', '.join(BOX_BOX)}")
+    return v
+
+
+def warp_model(model):
+    """The copy of ``model`` that MuJoCo Warp runs, in the backend and in the raw ceiling alike:
+    :func:`~nsmbs_jax.scenes.compose.device_model` with :func:`box_box`'s collider."""
+    return device_model(model, box_box())
 
 
 #: parts of MuJoCo Warp's determinism (``opt.deterministic``, mujoco-mjx >= 4.2) that ``NSMBS_WARP_DETERMINISTIC`` names
@@ -232,13 +249,13 @@ def fit_sensor_type_masks(impl, *, sleeping: bool):
 
 @functools.lru_cache(maxsize=16)
 def put_scene(scene):
-    """``(sensor MjModel, MJX Warp model)`` of a scene, sleeping off (``scenes.awake``); raises a one-line
+    """``(sensor MjModel, MJX Warp model)`` of a scene, as :func:`warp_model` makes it; raises a one-line
     error if MuJoCo Warp cannot run it."""
     from ..errors import InputError
     why = available()
     if why:
         raise InputError(why)
-    m = awake(sensors.sensor_model(scene))
+    m = warp_model(sensors.sensor_model(scene))
     try:
         return m, put_model(m)
     except Exception as exc:

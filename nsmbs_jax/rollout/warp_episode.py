@@ -33,10 +33,9 @@ import mujoco.mjx.third_party.mujoco_warp as mjw
 import numpy as np
 import warp as wp
 
-from ..scenes import awake
 from . import sensors
 from .record import Record
-from .warp_backend import constraint_budget, graph_steps, not_an_overflow, opt_overrides
+from .warp_backend import constraint_budget, graph_steps, not_an_overflow, opt_overrides, warp_model
 
 
 @wp.func
@@ -136,12 +135,12 @@ class StepChunks:
 
 class _Episodes:
     """MuJoCo Warp model, data and kept buffers for ``nworld`` episodes of ``nstep`` steps, made on the
-    device of the first call (an FFI call runs on the device XLA picked). ``model`` is the scene's awake
+    device of the first call (an FFI call runs on the device XLA picked). ``model`` is the scene's device
     sensor model (made here if not given)."""
 
     def __init__(self, scene, nworld: int, nstep: int, contacts: int, model=None):
         self.scene, self.B, self.N, self.contacts = scene, nworld, nstep, contacts
-        self.m = model if model is not None else awake(sensors.sensor_model(scene))  # as the step rollout runs it
+        self.m = model if model is not None else warp_model(sensors.sensor_model(scene))  # as the step rollout runs it
         self.ready = False
 
     def make(self):
@@ -238,7 +237,7 @@ class _Streams:
     ``tests/test_warp_backend.py``). ``k = 1`` runs the one part on the call's stream."""
 
     def __init__(self, scene, nworld: int, nstep: int, contacts: int, k: int):
-        m = awake(sensors.sensor_model(scene))
+        m = warp_model(sensors.sensor_model(scene))
         split = split_worlds(nworld, k)
         self.los = [lo for lo, _ in split]
         self.parts = [_Episodes(scene, n, nstep, contacts, model=m) for _, n in split]

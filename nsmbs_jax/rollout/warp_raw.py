@@ -10,20 +10,19 @@ import mujoco.mjx.third_party.mujoco_warp as mjw
 import numpy as np
 import warp as wp
 
-from ..scenes import awake
-from .warp_backend import constraint_budget, determinism, graph_steps, world_streams
+from .warp_backend import constraint_budget, determinism, graph_steps, warp_model, world_streams
 from .warp_episode import StepChunks, cuda_streams, interleaved, next_ctrl, split_worlds, start_episode
 
 
 def raw_warp(scene, ctrl, streams: int | None = None):
     """``run()``: one batch of raw MuJoCo Warp with the given controls ``[B, N, nu]`` (``mujoco_warp.step``
-    on the plain scene model, sleeping off as in the ``warp`` backend: no sensors, nothing of ours; on
+    on the plain scene model, made by ``warp_model`` as in the ``warp`` backend: no sensors, nothing of ours; on
     a GPU captured CUDA graphs of chunks of steps, replayed), from the scene's start state. The ceiling
     of the ``warp`` backend, as raw ``mujoco.rollout`` is of ``native``. Its worlds are cut into
     ``streams`` parts (default: ``NSMBS_WARP_STREAMS``, as the backend cuts them), each with data of
     its own and, on a GPU, a CUDA stream of its own, run side by side (``warp_episode.interleaved``).
     The first run (compile, capture) happens here."""
-    m = awake(scene.model)
+    m = warp_model(scene.model)
     nu = ctrl.shape[2]
     mw = mjw.put_model(m)
     mw.opt.warn_overflow = 0

@@ -1,6 +1,6 @@
 """Robots, objects and their composition into MuJoCo scenes."""
-from .compose import Scene, SceneOptions, awake, build_scene, candidate_pairs, sleeps
+from .compose import Scene, SceneOptions, awake, build_scene, device_model, candidate_pairs, sleeps
 from .objects import OBJECTS, get_object
 from .robots import ROBOTS, RobotSpec, get_robot
 
-__all__ = ["Scene", "SceneOptions", "awake", "build_scene", "candidate_pairs", "sleeps", "OBJECTS", "ROBOTS", "RobotSpec", "get_object", "get_robot"]
+__all__ = ["Scene", "SceneOptions", "awake", "build_scene", "device_model", "candidate_pairs", "sleeps", "OBJECTS", "ROBOTS", "RobotSpec", "get_object", "get_robot"]

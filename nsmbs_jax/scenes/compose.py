@@ -152,6 +152,36 @@ def awake(model: mujoco.MjModel) -> mujoco.MjModel:
     return m
 
 
+#: the colliders :func:`device_model` can give box-box pairs on MuJoCo Warp (see there)
+BOX_BOX = ("primitive", "gjk")
+NATIVECCD_OFF = int(mujoco.mjtDisableBit.mjDSBL_NATIVECCD)
+
+
+def device_model(model: mujoco.MjModel, box_box: str = "primitive") -> mujoco.MjModel:
+    """The copy of ``model`` that the MJX and Warp backends (and raw MuJoCo Warp) put on the device:
+    sleeping off (:func:`awake`) and, with ``box_box="primitive"`` (the default), box-box pairs
+    collided by the box-box routine that MuJoCo's C collision table always uses for them.
+
+    MuJoCo Warp collides a box with a box by GJK/EPA with multi-contact unless native CCD is
+    disabled (``mjDSBL_NATIVECCD``), when it takes its own port of that box-box routine. The flag
+    changes nothing in C on these scenes, whose geoms are all planes, spheres, capsules and boxes
+    (every fixture's episodes are bit-identical with and without it; it would switch C's
+    GJK pairs, such as meshes and cylinders, to libccd, and no model made here runs in C), and MJX's
+    JAX implementation does not read it. With it, Warp's episodes on its CPU device meet the native
+    backend's outcomes where GJK's contacts flipped 3 of 24 near-grasp episodes and moved the object
+    up to 14 cm (benchmarks/RESULTS.md, session 42). ``"gjk"`` keeps MuJoCo Warp's default, to
+    compare."""
+    if box_box not in BOX_BOX:
+        from ..errors import InputError
+        raise InputError(f"box-box collider {box_box!r} is not one of {', '.join(BOX_BOX)}")
+    m = awake(model)
+    if box_box == "primitive":
+        m.opt.disableflags |= NATIVECCD_OFF
+    else:
+        m.opt.disableflags &= ~NATIVECCD_OFF
+    return m
+
+
 def _body_subtree(model, root):
     ids = [b for b in range(model.nbody) if _is_ancestor(model, root, b)]
     return np.array(ids)
