@@ -33,6 +33,7 @@ def main(argv=None):
     import nsmbs_jax  # noqa: F401
     from helpers import FIXTURES
 
+    from nsmbs_jax.bench import write_rows
     from nsmbs_jax.errors import InputError
     from nsmbs_jax.evaluate import make_evaluator
     from nsmbs_jax.rollout.warp_backend import box_box
@@ -59,14 +60,13 @@ def main(argv=None):
                "seconds": secs}
         rows.append(row)
         print(json.dumps(row), flush=True)
-    print(f"\n| fixture | box-box | episodes | success differs | b1 within 1 mm | largest b1 difference (mm) |")
+    print("\n| fixture | box-box | episodes | success differs | b1 within 1 mm | largest b1 difference (mm) |")
     print("|---|---|---|---|---|---|")
     for w in rows:
         d = w["b1_diff_mm"]
         print(f"| {w['fixture']} | {w['box_box']} | {w['episodes']} | {w['flips']} | {sum(x <= 1 for x in d)} | {max(d)} |")
     if a.json:
-        with open(a.json, "w") as fh:
-            json.dump(rows, fh, indent=1)
+        write_rows(a.json, rows)
     return 0
 
 

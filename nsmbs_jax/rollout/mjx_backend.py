@@ -18,8 +18,8 @@ from .record import Record, contact_flags
 
 
 def mjx_model(scene) -> mujoco.MjModel:
-    """The MjModel that MJX steps: the scene's, as the device gets it (``scenes.device_model``: sleeping off) and MJX's
-    ``max_contact_points`` set to ``Scene.contact_budget``.
+    """The MjModel that MJX steps: the scene's as the device gets it (``scenes.device_model``: sleeping
+    off) with MJX's ``max_contact_points`` set to ``Scene.contact_budget``.
 
     Without it, MJX's JAX implementation gives every contact point that every candidate geom pair
     could make a slot, and constraint rows for it, at every step: 98 slots and 343 rows on Kuka +
