@@ -287,7 +287,8 @@ PY
     # $SWEEP_TIMEOUT s (SIGTERM: it checkpoints and writes its timing line), the next call resumes it
     # $OUT/sweep.tgz (the run folder with its latest checkpoint) comes back each call: put it in .swp/ and
     # carry it, and a fresh machine resumes the run from there
-    if [ ! -f /tmp/sweep/config.json ] && [ -f .swp/sweep.tgz ]; then
+    # SWEEP_FRESH=1 ignores .swp (a folder carried into an earlier call stays in a warm machine's tree)
+    if [ ! -f /tmp/sweep/config.json ] && [ -f .swp/sweep.tgz ] && [ -z "${SWEEP_FRESH:-}" ]; then
       mkdir -p /tmp/sweep && tar -xzf .swp/sweep.tgz -C /tmp/sweep && echo "resuming the carried .swp/sweep.tgz" | tee -a "$OUT/sweep.log"
     fi
     if [ -f /tmp/sweep/config.json ]; then cmd="python3 -m nsmbs_jax.cli resume /tmp/sweep --quiet"
