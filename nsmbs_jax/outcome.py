@@ -71,7 +71,7 @@ def success_clauses(rec, t_grasp, n_steps: int, dt: float) -> dict:
     t_grasp or first within ``TOUCH_WINDOW_S`` after), ``rest_at_close`` (the object on the table at
     t_grasp), ``held_at_end`` (at the motion's last step the object off table and floor, the robot off
     the table, the gripper on the object, penetration within ``PEN_MAX``; each part also given as
-    ``end_*``) and ``held_after_hold`` (the same after the frozen hold). Success is the first five
+    ``end_*``) and ``held_after_hold`` (the same after the frozen hold). ``success`` is the five
     together; ``touched`` (any touch during the motion, b2's eligibility) comes along."""
     N = rec.touch.shape[0]
     T = n_steps
@@ -91,6 +91,7 @@ def success_clauses(rec, t_grasp, n_steps: int, dt: float) -> dict:
          "held_after_hold": jnp.stack(parts(end)).all(),
          "touched": rec.touch[:T].any()}
     c.update(zip(END_PARTS, at_end))
+    c["success"] = jnp.stack([c[k] for k in CLAUSES]).all()
     return c
 
 
@@ -99,10 +100,8 @@ def episode_outcome(rec, t_grasp, n_steps: int, dt: float, has_parts: bool):
     T = n_steps
     last = T - 1
     c = success_clauses(rec, t_grasp, n_steps, dt)
-    valid = c["valid"]
+    valid, touched, success = c["valid"], c["touched"], c["success"]
     t_touch = _first(rec.touch[:T])
-    touched = t_touch >= 0
-    success = jnp.stack([c[k] for k in CLAUSES]).all()
     p0 = rec.obj_pos[0]
     b1 = jnp.clip(jnp.array([rec.obj_pos[last, 0] - p0[0], rec.obj_pos[last, 1] - p0[1],
                              rec.obj_pos[last, 2] - p0[2] + B1_Z_OFFSET]), B1_LOW, B1_HIGH)

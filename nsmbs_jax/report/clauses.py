@@ -41,9 +41,7 @@ def population_clauses(run_dir: str, generation: int | None = None, threads: int
     flat = genomes.reshape(R * mu, -1)
     rec, tg = ev.records(flat)
     c = jax.device_get(batch_clauses(rec, np.asarray(tg), ev.scene.n_steps, ev.scene.options.timestep))
-    success = np.stack([c[k] for k in CLAUSES]).all(0)  # what episode_outcome's success is built from
     names = [*CLAUSES, "success", "touched", *END_PARTS]
-    c = {**c, "success": success}
     seeds = cfg.seed + np.arange(R) % cfg.seeds
     per = {int(seeds[i]): {k: float(np.asarray(c[k]).reshape(R, mu)[i].mean()) for k in names} for i in range(R)}
     return {"generation": int(g), "robot": cfg.robot, "object": cfg.object, "clauses": names, "seeds": per,
