@@ -29,14 +29,15 @@ def hold_genome(robot, obj):
 
 
 def hot_model(model):
-    """A copy of a robot scene's model with huge servo gains, which blows most episodes up within a
-    few hundred steps (MuJoCo's instability guard resets them)."""
+    """A copy of a robot scene's model with huge servo gains and negative joint damping, which blows
+    most episodes up within a few hundred steps (MuJoCo's instability guard resets them)."""
     import copy
     hot = copy.deepcopy(model)
     hot.actuator_gainprm[:, 0] *= 1e7
     hot.actuator_biasprm[:, 1] *= 1e7
     hot.actuator_forcerange[:] *= 1e7
     hot.dof_armature[:] = 0
+    hot.dof_damping[:] = -1e3  # feeds energy in: servo commands that track their targets no longer blow up alone
     return hot
 
 
@@ -53,3 +54,24 @@ def fresh_rollout(model, initial_state, ctrl, state=False):
                                     initial_warmstart=np.zeros((1, model.nv)))
         outs.append(st if state else sd)
     return np.concatenate(outs)
+
+
+@functools.lru_cache(maxsize=None)
+def renderer_missing() -> str:
+    """Why no headless picture can be drawn on this machine ('' when one can: OSMesa or EGL is there)."""
+    import mujoco
+
+    from nsmbs_jax.errors import InputError
+    from nsmbs_jax.report.render import FrameRenderer
+    try:
+        FrameRenderer(mujoco.MjModel.from_xml_string("<mujoco><worldbody><geom size='.1'/></worldbody></mujoco>"), 8, 8).close()
+        return ""
+    except InputError as exc:
+        return str(exc)
+
+
+def skip_without_renderer():
+    import pytest
+    why = renderer_missing()
+    if why:
+        pytest.skip(why)
