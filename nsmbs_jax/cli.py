@@ -5,6 +5,7 @@ import argparse
 import os
 import sys
 
+from .cli_search import GRIPPER_SLOT_HELP
 from .errors import InputError
 
 
@@ -32,9 +33,9 @@ def _cmd_scenes(args):
 
 
 def _cmd_scene(args):
-    from .scenes import build_scene
+    from .scenes import SceneOptions, build_scene
 
-    scene = build_scene(args.robot, args.object)
+    scene = build_scene(args.robot, args.object, SceneOptions(gripper_slot=args.gripper_slot))
     if args.output:
         _check_writable(args.output)
         xml = scene.spec.to_xml()
@@ -84,6 +85,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("object")
     s.add_argument("-o", "--output", help="MJCF file to write")
     s.add_argument("--png", help="render the scene headless to this PNG file")
+    s.add_argument("--gripper-slot", type=int, dest="gripper_slot", metavar="SLOT", help=GRIPPER_SLOT_HELP)
     s.add_argument("--width", type=int, default=640)
     s.add_argument("--height", type=int, default=480)
     s.set_defaults(func=_cmd_scene)

@@ -22,7 +22,9 @@ def _cmd_evaluate(args):
         raise InputError(f"cannot read {args.genomes} as a .npy array: {str(exc).splitlines()[0]}") from None
     if g.ndim == 1:
         g = g[None]
-    ev = make_evaluator(args.robot, args.object, args.backend, threads=args.threads)
+    from .scenes import SceneOptions
+    ev = make_evaluator(args.robot, args.object, args.backend, threads=args.threads,
+                        options=SceneOptions(gripper_slot=args.gripper_slot))
     out = ev(g)
     d = {k: np.asarray(v).tolist() for k, v in vars(out).items()}
     for i in range(g.shape[0]):
@@ -40,7 +42,7 @@ def _run_config(args):
 
     over = dict(robot=args.robot, object=args.object, algo=args.algo, seeds=args.seeds, seed=args.seed,
                 generations=args.generations, backend=args.backend, threads=args.threads,
-                checkpoint_every=args.checkpoint_every)
+                checkpoint_every=args.checkpoint_every, gripper_slot=args.gripper_slot)
     if args.solver:
         over.update(iterations=args.solver[0], ls_iterations=args.solver[1])
     if args.no_sleep:
@@ -149,6 +151,10 @@ def _cmd_clauses(args):
         write_json(args.json, res)
 
 
+GRIPPER_SLOT_HELP = ("finger mounting slot of a gripper that has several (Baxter: 1 to 4, 9.5 mm apart); "
+                     "default: the slot the reference used with the object (Baxter: 2 for mug and pin, else 3)")
+
+
 def add_commands(sub):
     s = sub.add_parser("replay", help="render a repertoire entry or any genome headless (.mp4, .gif, .png strip)")
     s.add_argument("dir", nargs="?")
@@ -173,6 +179,8 @@ def add_commands(sub):
     s.add_argument("--genomes", required=True)
     s.add_argument("--backend", help="native (C rollouts on CPU threads), mjx (MJX, JAX) or warp (MJX, MuJoCo Warp); default: native on the CPU; on a GPU warp if warp-lang is installed, else mjx")
     s.add_argument("--threads", type=int)
+    s.add_argument("--gripper-slot", type=int, dest="gripper_slot", metavar="SLOT",
+                   help=GRIPPER_SLOT_HELP)
     s.add_argument("--json", help="write the full outcome here")
     s.set_defaults(func=_cmd_evaluate)
 
@@ -193,6 +201,8 @@ def add_commands(sub):
     s.add_argument("--checkpoint-every", type=int, dest="checkpoint_every")
     s.add_argument("--solver", nargs=2, type=int, metavar=("ITER", "LS"),
                    help="constraint solver / line-search iteration caps (default 20 10; 6 6 is faster on a GPU and kept every fixture grasp)")
+    s.add_argument("--gripper-slot", type=int, dest="gripper_slot", metavar="SLOT",
+                   help=GRIPPER_SLOT_HELP)
     s.add_argument("--no-sleep", action="store_true", dest="no_sleep",
                    help="native: simulate a resting, untouched object at every step (MuJoCo's sleeping off; slower, same outcomes on the fixtures)")
     s.add_argument("--vary", action="append", metavar="NAME=V1,V2",

@@ -70,7 +70,8 @@ class Evaluator:
         s = self.scene
         if self.chunk is None:
             self.chunk = default_chunk(self.backend)
-        self._outcome = jax.jit(lambda rec, tg: batch_outcome(rec, tg, s.n_steps, s.options.timestep, s.obj.has_parts))
+        self._outcome = jax.jit(lambda rec, tg: batch_outcome(rec, tg, s.n_steps, s.options.timestep, s.obj.has_parts,
+                                                                        s.robot.reference_yaw))
         self._controls = jax.jit(lambda g: batch_controls(g, self.policy))
         if self.backend == "native":
             from .rollout.native import NativeEvaluator
@@ -113,7 +114,8 @@ class Evaluator:
 
         def one_chunk(gk):  # controls, physics and outcome of c genomes: one program whatever B is
             ctrl, tg = batch_controls(gk, self.policy)
-            return batch_outcome(self._rollout(ctrl), tg, s.n_steps, s.options.timestep, s.obj.has_parts)
+            return batch_outcome(self._rollout(ctrl), tg, s.n_steps, s.options.timestep, s.obj.has_parts,
+                                 s.robot.reference_yaw)
         out = jax.lax.map(one_chunk, genomes.reshape(((B + pad) // c, c) + genomes.shape[1:]))
         return jax.tree.map(lambda x: x.reshape((B + pad,) + x.shape[2:])[:B], out)
 

@@ -95,16 +95,20 @@ def success_clauses(rec, t_grasp, n_steps: int, dt: float) -> dict:
     return c
 
 
-def episode_outcome(rec, t_grasp, n_steps: int, dt: float, has_parts: bool):
-    """Outcome of one episode; ``rec`` holds per-step arrays [N, ...] (N = T + hold steps)."""
+def episode_outcome(rec, t_grasp, n_steps: int, dt: float, has_parts: bool, frame_yaw: float = 0.0):
+    """Outcome of one episode; ``rec`` holds per-step arrays [N, ...] (N = T + hold steps).
+
+    ``frame_yaw``: the yaw of the reference's world frame in the scene's (``RobotSpec.reference_yaw``);
+    b1's horizontal displacement is expressed in the reference's frame, where its clipping box lies."""
     T = n_steps
     last = T - 1
     c = success_clauses(rec, t_grasp, n_steps, dt)
     valid, touched, success = c["valid"], c["touched"], c["success"]
     t_touch = _first(rec.touch[:T])
     p0 = rec.obj_pos[0]
-    b1 = jnp.clip(jnp.array([rec.obj_pos[last, 0] - p0[0], rec.obj_pos[last, 1] - p0[1],
-                             rec.obj_pos[last, 2] - p0[2] + B1_Z_OFFSET]), B1_LOW, B1_HIGH)
+    dx, dy = rec.obj_pos[last, 0] - p0[0], rec.obj_pos[last, 1] - p0[1]
+    c, s = np.cos(frame_yaw), np.sin(frame_yaw)  # into the reference's frame: rotate by -frame_yaw
+    b1 = jnp.clip(jnp.array([c * dx + s * dy, -s * dx + c * dy, rec.obj_pos[last, 2] - p0[2] + B1_Z_OFFSET]), B1_LOW, B1_HIGH)
     b2 = canonical_quat(rec.ee_quat[T // 2])
     kt = jnp.maximum(t_touch, 0)
     b3 = rec.ee_pos[kt] - p0
@@ -124,6 +128,6 @@ def batch_clauses(rec, t_grasp, n_steps: int, dt: float) -> dict:
     return jax.vmap(lambda r, tg: success_clauses(r, tg, n_steps, dt))(rec, t_grasp)
 
 
-def batch_outcome(rec, t_grasp, n_steps: int, dt: float, has_parts: bool) -> Outcome:
+def batch_outcome(rec, t_grasp, n_steps: int, dt: float, has_parts: bool, frame_yaw: float = 0.0) -> Outcome:
     """vmap of :func:`episode_outcome` over the batch axis."""
-    return jax.vmap(lambda r, tg: episode_outcome(r, tg, n_steps, dt, has_parts))(rec, t_grasp)
+    return jax.vmap(lambda r, tg: episode_outcome(r, tg, n_steps, dt, has_parts, frame_yaw))(rec, t_grasp)

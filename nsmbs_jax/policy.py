@@ -4,6 +4,11 @@ A genome ``theta`` in [-1, 1]^(3 n + 1) holds three joint-space waypoints and on
 The commanded targets are rate-limited to the robot's joint speed caps, then the gripper command
 switches from open to closed at ``t_grasp = floor((g + 1) / 2 * T)`` and never reopens. After T the
 arm is frozen at its last command and the gripper stays closed for the extra hold second.
+
+Each arm servo's command leads its target by ``kv / kp`` times the target's rate: a position servo's
+damping pulls towards zero speed, so a plain target lags a moving one by ``kv / kp`` times its speed
+(0.05 rad on Baxter's wrist at 0.52 rad/s); with the lead the servo tracks the moving target (a PD on
+the tracking error), as the reference's position motors do (docs/fidelity.md).
 """
 from __future__ import annotations
 
@@ -33,6 +38,8 @@ class PolicyParams:
     grip_open: np.ndarray  # [m]
     grip_closed: np.ndarray  # [m]
     interpolation: str = "cubic"
+    spline_basis: np.ndarray | None = None  # [T, 4] (quadratic-spline only, :func:`quadratic_spline_basis`)
+    lead: np.ndarray | None = None  # [n] velocity lead of the servo commands (s): the arm servos' kv / kp
 
     @classmethod
     def from_scene(cls, scene, interpolation: str = "cubic") -> "PolicyParams":
@@ -40,11 +47,14 @@ class PolicyParams:
         if interpolation not in INTERPOLATIONS:
             raise InputError(f"unknown interpolation '{interpolation}' (known: {', '.join(INTERPOLATIONS)})")
         r = scene.robot
+        basis = (quadratic_spline_basis(scene.n_steps, scene.options.timestep, r.control_steps)
+                 if interpolation == "quadratic-spline" else None)
         return cls(lower=scene.arm_lower, upper=scene.arm_upper, start=np.array(r.start_pose, float),
                    vmax=np.array(r.speed_limits, float), dt=scene.options.timestep, n_steps=scene.n_steps,
                    n_hold=scene.n_hold, ctrl_base=scene.ctrl_open, arm_act=scene.arm_act, grip_act=scene.grip_act,
                    grip_open=np.array(r.gripper.open, float), grip_closed=scene.ctrl_closed_grip,
-                   interpolation=interpolation)
+                   interpolation=interpolation, spline_basis=basis,
+                   lead=np.asarray(r.arm_kv, float) / np.asarray(r.arm_kp, float))
 
     @property
     def n_dof(self) -> int:
@@ -75,23 +85,38 @@ def cubic_targets(theta_wp, start_norm, n_steps):
     return knots[seg] + (knots[seg + 1] - knots[seg]) * h
 
 
-def quadratic_spline_targets(theta_wp, start_norm, n_steps):
-    """Authors' code: a C1 quadratic spline through 4 knots (start at step 0, waypoints at T/6, T/2,
-    5T/6) that starts at rest, is extrapolated to T, and is clipped to [-1, 1]."""
-    tk = jnp.array([0.0, 1 / 6, 1 / 2, 5 / 6])
-    y = jnp.concatenate([start_norm[None], theta_wp], axis=0)  # [4, n]
-    h = tk[1:] - tk[:-1]
-    b = [jnp.zeros_like(start_norm)]
-    c = []
-    for i in range(3):
-        ci = (y[i + 1] - y[i] - b[i] * h[i]) / h[i] ** 2
-        c.append(ci)
-        b.append(b[i] + 2 * ci * h[i])
-    b, c = jnp.stack(b[:3]), jnp.stack(c)
-    t = jnp.arange(1, n_steps + 1) / n_steps
-    seg = jnp.clip(jnp.searchsorted(tk[1:], t, side="left"), 0, 2)
-    dt = (t - tk[seg])[:, None]
-    return jnp.clip(y[seg] + b[seg] * dt + c[seg] * dt**2, -1.0, 1.0)
+def authors_knots(control_steps: int) -> np.ndarray:
+    """The control steps at which the authors' controller places its knots: the start pose at 0 and
+    the three waypoints in the middle of the episode's thirds, ``int(I / 2) + i I`` with
+    ``I = int(control_steps / 3)`` (Baxter, 200 steps: 0, 33, 99, 165)."""
+    interval = int(control_steps / 3)
+    return np.array([0] + [int(interval / 2 + i * interval) for i in range(3)])
+
+
+def quadratic_spline_basis(n_steps: int, dt: float, control_steps: int) -> np.ndarray:
+    """The authors' interpolation as a fixed linear map: ``[n_steps, 4]`` weights that turn the four
+    knot values (start pose, three waypoints) into the target of each physics step 1..T.
+
+    The authors' controller (grab-babling, ``InterpolateKeyPointsGrip``) interpolates the knots of
+    :func:`authors_knots` with SciPy's ``interp1d(kind="quadratic", fill_value="extrapolate")`` and
+    holds each control step's target for the physics steps of that control step; the episode's T is
+    ``control_steps`` control steps. A quadratic interpolating spline is linear in the knot values,
+    so its weights are computed once here, on the host, by interpolating the identity."""
+    from scipy.interpolate import interp1d
+    ctrl_dt = n_steps * dt / control_steps
+    k = np.arange(1, n_steps + 1)
+    c = np.minimum(np.floor(k * dt / ctrl_dt + 1e-9), control_steps)  # control step that step k falls in
+    return interp1d(authors_knots(control_steps), np.eye(4), kind="quadratic", axis=0, fill_value="extrapolate")(c)
+
+
+def quadratic_spline_targets(theta_wp, start_norm, basis):
+    """Authors' code: their quadratic spline through the start pose and the three waypoints
+    (:func:`quadratic_spline_basis`), extrapolated past the last knot and clipped to [-1, 1].
+
+    Args: theta_wp [3, n] normalised waypoints, start_norm [n], basis [T, 4].
+    Returns: [T, n] normalised targets for steps 1..T."""
+    knots = jnp.concatenate([start_norm[None], theta_wp], axis=0)  # [4, n]
+    return jnp.clip(jnp.asarray(basis, knots.dtype) @ knots, -1.0, 1.0)
 
 
 def rate_limit(q_target, q0, max_step):
@@ -112,11 +137,14 @@ def controls(theta, p: PolicyParams):
     if p.interpolation == "cubic":
         norm = cubic_targets(wp, start_norm, p.n_steps)
     else:
-        norm = quadratic_spline_targets(wp, start_norm, p.n_steps)
+        norm = quadratic_spline_targets(wp, start_norm, p.spline_basis)
     q_star = denormalize(norm, lower, upper)
     q_cmd = rate_limit(q_star, start, jnp.asarray(p.vmax) * p.dt)  # [T, n]
     q_cmd = jnp.concatenate([start[None], q_cmd[:-1]], axis=0)  # ctrl at step k aims at the target of step k
     q_cmd = jnp.concatenate([q_cmd, jnp.repeat(q_cmd[-1:], p.n_hold, axis=0)], axis=0)
+    if p.lead is not None:  # the servo's damping then acts on the error's rate, not on the joint's speed
+        vel = jnp.diff(q_cmd, axis=0, prepend=q_cmd[:1]) / p.dt
+        q_cmd = q_cmd + jnp.asarray(p.lead) * vel
     tg = grasp_step(theta[3 * n], p.n_steps)
     k = jnp.arange(p.n_steps + p.n_hold)
     closed = (k >= tg)[:, None]

@@ -26,11 +26,19 @@ def test_scenes_table(capsys):
         assert name in out
 
 
-def test_scene_writes_loadable_mjcf_and_png(tmp_path, capsys):
-    xml, png = str(tmp_path / "s.xml"), str(tmp_path / "s.png")
-    assert main(["scene", "baxter", "mug", "-o", xml, "--png", png, "--width", "160", "--height", "120"]) == 0
+def test_scene_writes_loadable_mjcf(tmp_path, capsys):
+    xml = str(tmp_path / "s.xml")
+    assert main(["scene", "baxter", "mug", "-o", xml]) == 0
     m = mujoco.MjModel.from_xml_path(xml)
     assert m.body("mug_handle") and m.nu == 9
+
+
+def test_scene_png(tmp_path, capsys):
+    """Needs a system renderer (OSMesa or EGL): skipped, with the reason, where there is none."""
+    from helpers import skip_without_renderer
+    skip_without_renderer()
+    png = str(tmp_path / "s.png")
+    assert main(["scene", "baxter", "mug", "--png", png, "--width", "160", "--height", "120"]) == 0
     from PIL import Image
     im = np.asarray(Image.open(png))
     assert im.shape == (120, 160, 3) and im.std() > 5  # a real picture, not a blank frame
@@ -40,6 +48,8 @@ def test_scene_writes_loadable_mjcf_and_png(tmp_path, capsys):
     (["scene", "r2d2", "cube", "-o", "X"], "unknown robot 'r2d2'"),
     (["scene", "baxter", "teapot", "-o", "X"], "unknown object 'teapot'"),
     (["scene", "baxter", "cube", "-o", "/no/such/dir/s.xml"], "output folder does not exist"),
+    (["scene", "baxter", "cube", "-o", "X", "--gripper-slot", "5"], "gripper slot must be an integer from 1 to 4 for baxter"),
+    (["scene", "kuka_iiwa14", "cube", "-o", "X", "--gripper-slot", "2"], "robot 'kuka_iiwa14' has no finger slots"),
 ])
 def test_scene_bad_input(argv, pattern, capsys, tmp_path):
     argv = [a.replace("X", str(tmp_path / "s.xml")) for a in argv]

@@ -178,6 +178,9 @@ def test_export(run_with_repertoire, tmp_path):
 
 
 def test_replay_png_strip(run_with_repertoire, tmp_path):
+    """Needs a system renderer (OSMesa or EGL): skipped, with the reason, where there is none."""
+    from helpers import skip_without_renderer
+    skip_without_renderer()
     from PIL import Image
 
     from nsmbs_jax.cli import main
@@ -196,7 +199,7 @@ def test_replay_and_export_use_the_runs_physics_options():
     from nsmbs_jax.scenes import SceneOptions
     assert _scene_options({"iterations": 6, "ls_iterations": 6, "sleep": True}) == SceneOptions(iterations=6, ls_iterations=6)
     assert _scene_options({"sleep": False}) == SceneOptions(sleep=False)
-    assert _scene_options({"robot": "baxter"}) == SceneOptions(sleep=False)
+    assert _scene_options({"robot": "baxter"}) == SceneOptions(sleep=False, gripper_slot=3)  # the cube's reference slot
 
 
 def test_contacts_over_run_tiny(tmp_path):

@@ -128,3 +128,16 @@ def test_styles():
     r["parts"][:] = 1 | 2
     assert STYLES[int(outcome(r, parts=True).style)] == "in-out"
     assert STYLES[int(outcome(r, parts=False).style)] == "none"
+
+
+@pytest.mark.parametrize("yaw,moved,want", [(0.0, (0.3, 0.1), (0.3, 0.1)),
+                                             # Baxter's frame: the reference's world x is our -y, its y our x
+                                             (-np.pi / 2, (0.1, -0.3), (0.3, 0.1)),
+                                             (-np.pi / 2, (0.5, 0.0), (0.0, 0.2))])  # clipped to the box's y in [-0.15, 0.2]
+def test_b1_is_measured_in_the_reference_frame(yaw, moved, want):
+    rec = good_record()
+    rec["obj_pos"] = rec["obj_pos"].copy()
+    rec["obj_pos"][T - 1, :2] = moved
+    r = Record(**{k: jnp.asarray(v) for k, v in rec.items()})
+    b1 = np.asarray(episode_outcome(r, jnp.asarray(TG), T, DT, False, yaw).components[:2])
+    np.testing.assert_allclose(b1, want, atol=1e-6)

@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from nsmbs_jax.policy import PolicyParams, controls, cubic_targets, denormalize, grasp_step, quadratic_spline_targets
+from nsmbs_jax.policy import (PolicyParams, authors_knots, controls, cubic_targets, denormalize, grasp_step,
+                              quadratic_spline_targets)
 from nsmbs_jax.scenes import build_scene
 
 
@@ -27,27 +28,45 @@ def ref_controls(theta, p):
         q = q + np.clip(tgt[k] - q, -p.vmax * p.dt, p.vmax * p.dt)
         cmd.append(q.copy())
     cmd += [cmd[-1]] * p.n_hold
+    cmd = np.array(cmd)
+    if p.lead is not None:  # servo command = target + (kv / kp) x the target's rate, step by step
+        for k in range(len(cmd) - 1, 0, -1):
+            cmd[k] = cmd[k] + p.lead * (cmd[k] - cmd[k - 1]) / p.dt
     tg = int(np.clip(np.floor((theta[-1] + 1) / 2 * T), 0, T))
     ctrl = np.tile(p.ctrl_base, (T + p.n_hold, 1))
-    ctrl[:, p.arm_act] = np.array(cmd)
+    ctrl[:, p.arm_act] = cmd
     for k in range(T + p.n_hold):
         ctrl[k, p.grip_act] = p.grip_closed if k >= tg else p.grip_open
     return ctrl, tg
 
 
 @pytest.fixture(scope="module")
-def params():
+def servo_params():
     return PolicyParams.from_scene(build_scene("kuka_iiwa14", "cube"))
 
 
+@pytest.fixture(scope="module")
+def params(servo_params):
+    """Without the servos' velocity lead: the controls are the commanded targets themselves."""
+    import dataclasses
+    return dataclasses.replace(servo_params, lead=None)
+
+
+def test_lead_is_the_servos_damping_over_stiffness(servo_params):
+    r = build_scene("kuka_iiwa14", "cube").robot
+    np.testing.assert_allclose(servo_params.lead, np.array(r.arm_kv) / np.array(r.arm_kp))
+
+
 @settings(max_examples=8, deadline=None)
-@given(st.integers(0, 2**31 - 1))
-def test_controls_match_reference(params, seed):
+@given(st.integers(0, 2**31 - 1), st.booleans())
+def test_controls_match_reference(params, servo_params, seed, lead):
+    params = servo_params if lead else params
     th = np.random.default_rng(seed).uniform(-1, 1, 3 * params.n_dof + 1)
     ctrl, tg = controls(jnp.asarray(th), params)
     rc, rtg = ref_controls(th, params)
     assert int(tg) == rtg
-    np.testing.assert_allclose(np.asarray(ctrl), rc, atol=1e-4)  # float32 accumulation over T steps
+    # float32 accumulation over T steps; the lead scales a step's rounding by lead / dt (20 here)
+    np.testing.assert_allclose(np.asarray(ctrl), rc, atol=1e-3 if lead else 1e-4)
 
 
 def test_rate_limit_and_gripper_never_reopens(params):
@@ -81,11 +100,45 @@ def test_grasp_step_mapping():
     assert int(grasp_step(jnp.asarray(0.0), 101)) == 50
 
 
-def test_quadratic_spline_passes_knots_and_clips():
-    wp = jnp.array([[0.5], [-0.5], [0.9]])
-    out = np.asarray(quadratic_spline_targets(wp, jnp.array([0.0]), 600))[:, 0]
-    for frac, v in ((1 / 6, 0.5), (1 / 2, -0.5), (5 / 6, 0.9)):
-        assert out[int(frac * 600) - 1] == pytest.approx(v, abs=1e-2)
-    assert (np.abs(out) <= 1).all()
-    cub = np.asarray(cubic_targets(wp, jnp.array([0.0]), 600))[:, 0]
-    assert cub[199] == pytest.approx(0.5, abs=1e-6) and cub[599] == pytest.approx(0.9, abs=1e-6)
+def _authors_targets(start, wp, control_steps, n_steps, dt):
+    """The authors' controller, step by step as they wrote it (SciPy's interp1d through knots at the
+    middles of the thirds, one target a control step, clipped), as a slow reference."""
+    from scipy.interpolate import interp1d
+    interval = int(control_steps / 3)
+    x = [0] + [int(interval / 2 + i * interval) for i in range(3)]
+    f = interp1d(x, np.vstack([start[None], wp]), kind="quadratic", axis=0, bounds_error=False, fill_value="extrapolate")
+    ctrl_dt = n_steps * dt / control_steps
+    out = []
+    for k in range(1, n_steps + 1):
+        c = min(int(round(k * dt / ctrl_dt, 9)), control_steps)
+        out.append(np.clip(f(c), -1, 1))
+    return np.array(out)
+
+
+@pytest.mark.parametrize("robot", ["baxter", "kuka_iiwa14", "pepper"])
+def test_quadratic_spline_is_the_authors_interpolation(robot):
+    scene = build_scene(robot, "cube")
+    p = PolicyParams.from_scene(scene, "quadratic-spline")
+    rng = np.random.default_rng(3)
+    n = scene.n_dof
+    start = rng.uniform(-0.5, 0.5, n)
+    wp = rng.uniform(-1, 1, (3, n))
+    got = np.asarray(quadratic_spline_targets(jnp.asarray(wp), jnp.asarray(start), p.spline_basis))
+    want = _authors_targets(start, wp, scene.robot.control_steps, scene.n_steps, scene.options.timestep)
+    np.testing.assert_allclose(got, want, atol=1e-5)
+    # the knots: a physics step inside a knot's control step holds that waypoint (clipped)
+    ctrl_dt = scene.n_steps * scene.options.timestep / scene.robot.control_steps
+    k = np.arange(1, scene.n_steps + 1)
+    c_of_k = np.floor(k * scene.options.timestep / ctrl_dt + 1e-9)
+    checked = 0
+    for c, v in zip(authors_knots(scene.robot.control_steps)[1:], wp):
+        for i in np.flatnonzero(c_of_k == c):
+            np.testing.assert_allclose(got[i], np.clip(v, -1, 1), atol=1e-5)
+            checked += 1
+    assert checked >= (3 if ctrl_dt >= scene.options.timestep else 0)
+    assert (np.abs(got) <= 1).all()
+
+
+def test_baxter_knots_are_the_authors():
+    assert authors_knots(200).tolist() == [0, 33, 99, 165]
+    assert authors_knots(2000).tolist() == [0, 333, 999, 1665]

@@ -375,6 +375,19 @@ def test_physics_options_reach_the_scene_and_the_run_directory(tmp_path, monkeyp
         RunConfig(iterations=0)
 
 
+def test_the_gripper_slot_that_ran_is_recorded():
+    """config.json names the finger slot: the object's reference slot unless one is given."""
+    assert RunConfig(robot="baxter", object="mug").to_dict()["gripper_slot"] == 2
+    assert RunConfig(robot="baxter", object="cube").to_dict()["gripper_slot"] == 3
+    cfg = RunConfig(robot="baxter", object="cube", gripper_slot=4)
+    assert RunConfig.from_stored(cfg.to_dict()).scene_options().gripper_slot == 4
+    assert RunConfig(robot="pepper", object="mug").gripper_slot is None
+    with pytest.raises(InputError, match="from 1 to 4"):
+        RunConfig(robot="baxter", object="cube", gripper_slot=0)
+    with pytest.raises(InputError, match="no finger slots"):
+        RunConfig(robot="kuka_iiwa14", object="cube", gripper_slot=3)
+
+
 def test_versions_fall_back_to_loaded_modules(monkeypatch):
     """Wheels unpacked onto the path (no package metadata, as on the GPU machines) still record versions."""
     import importlib.metadata as md

@@ -23,7 +23,7 @@ SPEC_LIMITS = {
 SPEC_START = {"baxter": [-0.08, -1.0, -1.19, 1.94, 0.67, 1.03, -0.50], "kuka_iiwa14": [0.0] * 7}
 # candidate collision pairs per scene: a budget that fails when someone adds an expensive pair
 PAIR_BUDGET = {
-    "baxter": {"cube": 47, "sphere": 47, "mug": 147, "pin": 62, "gamepad": 72},
+    "baxter": {"cube": 185, "sphere": 185, "mug": 365, "pin": 212, "gamepad": 230},
     "kuka_iiwa14": {"cube": 34, "sphere": 34, "mug": 214, "pin": 61, "gamepad": 79},
     "pepper": {"cube": 44, "sphere": 44, "mug": 384, "pin": 95, "gamepad": 129},
 }
@@ -239,3 +239,101 @@ def test_device_model_changes_nothing_in_c(key):
         mujoco.mj_getState(model, d, s0, kind)
         states.append(rollout.rollout(copy.copy(model), mujoco.MjData(model), s0[None], ctrl)[0])
     assert np.abs(states[0]).max() > 0 and np.array_equal(states[0], states[1])
+
+
+def _tip_gap(scene, q):
+    """Distance between the inner faces of Baxter's two fingertip pads, fingers at ``q`` (m) each."""
+    m = scene.model
+    d = mujoco.MjData(m)
+    scene.reset(d)
+    for j in scene.robot.gripper.joints:
+        d.qpos[m.jnt_qposadr[m.joint(j).id]] = q
+    mujoco.mj_kinematics(m, d)
+    gb = m.body("left_gripper_base").id
+    rot, origin = d.xmat[gb].reshape(3, 3), d.xpos[gb]
+    faces = []
+    for tip, side in (("l_gripper_l_finger_tip", -1), ("l_gripper_r_finger_tip", 1)):
+        g = int(np.flatnonzero(m.geom_bodyid == m.body(tip).id)[0])
+        faces.append((rot.T @ (d.geom_xpos[g] - origin))[1] + side * m.geom_size[g][1])
+    return faces[0] - faces[1]
+
+
+# the reference's stroke between the tip pads (rethink_electric_gripper.xacro, extended_narrow.xacro,
+# basic_soft_tip.xacro: finger mount (slot - 1) * 9.5 mm - 11 mm off the axis, pad face 9.25 mm inside it)
+REFERENCE_STROKE = {1: (-0.0035, 0.038166), 2: (0.0155, 0.057166), 3: (0.0345, 0.076166), 4: (0.0535, 0.095166)}
+
+
+@pytest.mark.parametrize("slot", [1, 2, 3, 4])
+def test_baxter_finger_slots_give_the_reference_stroke(slot):
+    scene = build_scene("baxter", "cube", SceneOptions(gripper_slot=slot))
+    assert scene.gripper_slot == slot
+    closed, opened = REFERENCE_STROKE[slot]
+    assert _tip_gap(scene, 0.0) == pytest.approx(closed, abs=1e-6)
+    assert _tip_gap(scene, 0.020833) == pytest.approx(opened, abs=1e-6)
+
+
+def test_objects_name_the_reference_slot_and_bad_slots_are_refused():
+    assert {o: build_scene("baxter", o).gripper_slot for o in OBJECTS} == {
+        "cube": 3, "sphere": 3, "mug": 2, "pin": 2, "gamepad": 3}
+    assert build_scene("kuka_iiwa14", "mug").gripper_slot is None
+    with pytest.raises(InputError, match="from 1 to 4"):
+        build_scene("baxter", "cube", SceneOptions(gripper_slot=5))
+    with pytest.raises(InputError, match="has no finger slots"):
+        build_scene("pepper", "cube", SceneOptions(gripper_slot=2))
+    with pytest.raises(InputError, match="integer"):
+        SceneOptions(gripper_slot=2.5)
+
+
+@pytest.mark.parametrize("robot,obj", SCENES)
+def test_every_object_contact_has_the_reference_product_of_frictions(robot, obj):
+    """Bullet multiplies the two bodies' coefficients; MuJoCo takes the larger: each pair the object can
+    make (hand links, table, floor) has the product of the reference's coefficients."""
+    from nsmbs_jax.scenes.compose import FINGER, HAND, OBJECT, TABLE_FRICTION
+    scene = build_scene(robot, obj)
+    m, r, o = scene.model, scene.robot, scene.obj
+    mu_obj = o.friction_for(robot)
+    obj_geoms = np.flatnonzero(scene.geom_class == OBJECT)
+    for a, b in candidate_pairs(m):
+        if (a in obj_geoms) == (b in obj_geoms):
+            continue
+        other = b if a in obj_geoms else a
+        mixed = max(m.geom_friction[a][0], m.geom_friction[b][0])
+        if scene.geom_class[other] & (HAND | FINGER):
+            want = mu_obj * r.friction(m.body(int(m.geom_bodyid[other])).name)
+        else:
+            want = mu_obj * TABLE_FRICTION
+        assert mixed == pytest.approx(want), (m.geom(a).name, m.geom(b).name)
+
+
+@pytest.mark.parametrize("robot,links", [("baxter", {"left_gripper_base", "l_gripper_l_finger", "l_gripper_l_finger_tip",
+                                                      "l_gripper_r_finger", "l_gripper_r_finger_tip"}),
+                                         ("kuka_iiwa14", {"left_finger", "left_finger_base", "left_finger_tip", "right_finger",
+                                                          "right_finger_base", "right_finger_tip"}),
+                                         ("pepper", {f"LFinger{i}{k}_link" for i in (1, 2, 3, 4) for k in (1, 2, 3)}
+                                          | {"LThumb1_link", "LThumb2_link"})])
+def test_touch_counts_the_reference_contact_links(robot, links):
+    """The geoms whose contact with the object is a touch are those of the reference's contact links
+    (Baxter 47-52, Kuka 8-13, Pepper 36-49): Kuka's gripper base and Pepper's palm collide but do not touch."""
+    from nsmbs_jax.scenes.compose import FINGER, HAND
+    scene = build_scene(robot, "cube")
+    m = scene.model
+    body = lambda cls: {m.body(int(m.geom_bodyid[g])).name for g in np.flatnonzero(scene.geom_class == cls)}
+    assert body(FINGER) == links
+    assert body(HAND) == {"baxter": set(), "kuka_iiwa14": {"gripper_base"}, "pepper": {"l_wrist"}}[robot]
+
+
+@pytest.mark.parametrize("robot,where", [("baxter", (0.92, 0.0, 0.76)), ("kuka_iiwa14", (0.1, 0.6, 0.8)),
+                                         ("pepper", (0.3, 0.2, 0.8))])
+def test_objects_stand_where_the_reference_spawns_them(robot, where):
+    """Relative to the robot's root, as in the reference's environments (its object spawn and table)."""
+    scene = build_scene(robot, "mug")
+    d = mujoco.MjData(scene.model)
+    scene.reset(d)
+    mujoco.mj_kinematics(scene.model, d)
+    rel = d.xpos[scene.object_body] - d.xpos[scene.robot_root_body] + np.array([0, 0, scene.robot.base_pos[2]])
+    np.testing.assert_allclose(rel, where, atol=1e-9)
+    # the mug's handle points along the reference world's -x
+    h = d.geom_xpos[scene.model.geom("mug_handle_grip").id] - d.xpos[scene.object_body]
+    yaw = scene.robot.reference_yaw
+    np.testing.assert_allclose([np.cos(yaw) * h[0] + np.sin(yaw) * h[1], -np.sin(yaw) * h[0] + np.cos(yaw) * h[1]],
+                               [-np.hypot(h[0], h[1]), 0.0], atol=1e-9)

@@ -27,7 +27,10 @@ def test_warp_fixture_agrees_with_native(key):
     grasp (noise 0.01, where outcomes flip most easily), the object's final position within 5 mm on
     the two fixtures, and (mug) the same grasp style. The neighbours hold because box-box pairs go
     through MuJoCo's box-box routine as in C (``scenes.device_model``): with MuJoCo Warp's GJK
-    default, one Kuka + cube and two Baxter + mug neighbours flipped (RESULTS.md, session 42)."""
+    default, one Kuka + cube and two Baxter + mug neighbours flipped (RESULTS.md, session 42). A fixture
+    found on the native backend alone (``mjx_agrees`` false) is skipped, with that reason."""
+    if not FIXTURES[key].get("mjx_agrees", True):
+        pytest.skip(f"{key}: the fixture's grasp was found on the native backend alone (tests/fixtures/make_fixtures.py --native-only)")
     r, o = key.split("/")
     f = fixture_genomes(key)
     near = np.clip(f[0] + 0.01 * np.random.default_rng(0).normal(size=(6, f.shape[1])), -1, 1)

@@ -46,11 +46,12 @@ class FrameRenderer:
 
 
 def render_scene_png(scene, path, height=480, width=640, qpos=None):
-    """Renders the scene at its start configuration (or ``qpos``) to a PNG file."""
+    """Renders the scene in its episode start pose (the ``start`` key frame), or at ``qpos``, to a PNG file."""
     import mujoco
     from PIL import Image
 
     data = mujoco.MjData(scene.model)
+    scene.reset(data)
     if qpos is not None:
         data.qpos[:] = qpos
     mujoco.mj_forward(scene.model, data)

@@ -9,20 +9,20 @@ from typing import NamedTuple
 import jax.numpy as jnp
 import numpy as np
 
-from ..scenes.compose import ARM, FLOOR, HAND, OBJECT, STATIC, TABLE
+from ..scenes.compose import ARM, FINGER, FLOOR, HAND, OBJECT, STATIC, TABLE
 
 
 class Record(NamedTuple):
     obj_pos: jnp.ndarray  # [B, N, 3] object body origin
     ee_pos: jnp.ndarray  # [B, N, 3] gripper tool point
     ee_quat: jnp.ndarray  # [B, N, 4] gripper orientation (w, x, y, z)
-    touch: jnp.ndarray  # [B, N] gripper/hand geom in contact with the object
-    pen: jnp.ndarray  # [B, N] deepest hand-object penetration (m, >= 0)
+    touch: jnp.ndarray  # [B, N] a finger geom (the robot's touch_root subtree) in contact with the object
+    pen: jnp.ndarray  # [B, N] deepest finger-object penetration (m, >= 0)
     obj_table: jnp.ndarray  # [B, N] object touches the table
     obj_floor: jnp.ndarray  # [B, N] object touches the floor
     robot_table: jnp.ndarray  # [B, N] some robot geom touches the table
     self_contact: jnp.ndarray  # [B, N] disallowed robot self-contact
-    parts: jnp.ndarray  # [B, N] bit k set: the hand touches mug part k (inner, outer, bottom, handle)
+    parts: jnp.ndarray  # [B, N] bit k set: the fingers touch mug part k (inner, outer, bottom, handle)
     effort: jnp.ndarray  # [B, N] running sum over steps 0..k and actuators of |actuator force| (energy)
     finite: jnp.ndarray  # [B, N] the simulation state is finite and was not reset
 
@@ -38,8 +38,8 @@ def contact_flags(geom_class, geom_part, g1, g2, dist, active):
     def pair(a, b):
         return active & ((((c1 & a) != 0) & ((c2 & b) != 0)) | (((c1 & b) != 0) & ((c2 & a) != 0)))
 
-    hand_obj = pair(HAND, OBJECT)
-    robot = ARM | HAND | STATIC
+    hand_obj = pair(FINGER, OBJECT)
+    robot = ARM | HAND | FINGER | STATIC
     part = xp.where(c1 == OBJECT, geom_part[g1], geom_part[g2])
     bits = xp.where(hand_obj & (part >= 0), xp.left_shift(1, xp.maximum(part, 0)), 0)
     return dict(
@@ -47,7 +47,7 @@ def contact_flags(geom_class, geom_part, g1, g2, dist, active):
         pen=xp.max(xp.where(hand_obj, -dist, 0.0), initial=0.0),
         obj_table=pair(OBJECT, TABLE).any(),
         obj_floor=pair(OBJECT, FLOOR).any(),
-        robot_table=pair(ARM | HAND, TABLE).any(),
+        robot_table=pair(ARM | HAND | FINGER, TABLE).any(),
         self_contact=(active & ((c1 & robot) != 0) & ((c2 & robot) != 0)).any(),
         parts=_bit_or(bits, xp),
     )

@@ -8,7 +8,8 @@ sensors in C and fills in the rest from the recorded state (:class:`StateColumns
 The sensors, in this order:
 
 * frame sensors: tool point position and orientation;
-* contact sensors on subtrees: hand-object touch and deepest penetration (on the mug: the hand on
+* contact sensors on subtrees: finger-object touch and deepest penetration (the robot's ``touch_root``
+  subtree; on the mug: the fingers on
   each mug part, with each part's deepest penetration, whose union is the whole mug), object-table,
   object-floor, robot-table, robot self-contact;
 * the object's origin (a frame sensor; the state's free-joint position on the native backend);
@@ -48,7 +49,7 @@ def sensor_elements(scene, lean: bool = False) -> tuple[str, ...]:
     """The MJCF ``<sensor>`` children of :func:`sensor_model`, in ``sensordata`` order."""
     m = scene.model
     body = lambda i: m.body(i).name
-    hand, obj, robot, ee = body(scene.hand_root_body), body(scene.object_body), body(scene.robot_root_body), body(scene.ee_body)
+    hand, obj, robot, ee = body(scene.touch_root_body), body(scene.object_body), body(scene.robot_root_body), body(scene.ee_body)
     nearest = 'data="found dist" reduce="mindist" num="1"'
     s = [f'<framepos objtype="xbody" objname="{ee}"/>', f'<framequat objtype="xbody" objname="{ee}"/>']
     if scene.obj.has_parts:  # the parts hold all the mug's geoms: no sensor on the whole mug is needed

@@ -23,6 +23,10 @@ class RunConfig:
     ``SceneOptions``). The reference is 20/10. On a GPU fewer iterations make a step cheaper; 6/6
     keeps all 14 fixture grasps, while 2/4 loses 9 (``benchmarks/solver_fidelity.py``).
 
+    ``gripper_slot`` mounts the gripper's fingers in that slot (robots with finger slots, Baxter 1 to
+    4); ``None`` takes the slot the reference used with the object (Baxter: 2 for the mug and the pin,
+    3 otherwise). ``config.json`` records the slot that ran.
+
     ``sleep`` is MuJoCo's sleeping on the CPU (``SceneOptions.sleep``): an untouched object at rest
     is not simulated, so the native backend runs faster; MJX and Warp run without it either way.
     """
@@ -39,6 +43,7 @@ class RunConfig:
     iterations: int = 20
     ls_iterations: int = 10
     sleep: bool = True
+    gripper_slot: int | None = None
     checkpoint_every: int = 10
     search: SearchConfig = field(default_factory=SearchConfig)
     vary: dict = field(default_factory=dict)
@@ -59,7 +64,9 @@ class RunConfig:
             raise InputError(f"unknown backend '{self.backend}' (known: {', '.join(BACKENDS)})")
         if self.threads is not None and self.threads < 1:
             raise InputError(f"threads must be >= 1, got {self.threads}")
-        self.scene_options()  # validates the solver caps
+        self.scene_options()  # validates the solver caps and the slot's type
+        from ..scenes.compose import gripper_slot  # validates the slot; None becomes the slot that runs
+        object.__setattr__(self, "gripper_slot", gripper_slot(get_robot(self.robot), get_object(self.object), self.scene_options()))
         if self.interpolation not in INTERPOLATIONS:
             raise InputError(f"unknown interpolation '{self.interpolation}' (known: {', '.join(INTERPOLATIONS)})")
         if self.search.algo != self.algo:
@@ -91,7 +98,8 @@ class RunConfig:
     def scene_options(self):
         """The physics options of the run's scene."""
         from ..scenes import SceneOptions
-        return SceneOptions(iterations=self.iterations, ls_iterations=self.ls_iterations, sleep=self.sleep)
+        return SceneOptions(iterations=self.iterations, ls_iterations=self.ls_iterations, sleep=self.sleep,
+                            gripper_slot=self.gripper_slot)
 
     def search_config(self) -> SearchConfig:
         """The static search configuration: ``k`` widened to the largest per-run ``k``."""

@@ -1,7 +1,7 @@
 """Scene composition with MjSpec: floor, table, robot (from its URDF), object, actuators, contact filter.
 
 Contact filtering (contype / conaffinity bits) makes MuJoCo test only the pairs that matter:
-gripper vs object, object vs table and floor, arm and gripper vs table; robot self-collision is
+gripper (hand and fingers) vs object, object vs table and floor, arm and gripper vs table; robot self-collision is
 tested only on the explicit ``<pair>`` list of the robot's ``self_collision`` entry.
 """
 from __future__ import annotations
@@ -13,16 +13,27 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from ..errors import InputError
 from .objects import MUG_PARTS, ObjectSpec, get_object
 from .robots import RobotSpec, get_robot
 from .urdf_import import ImportOptions, import_urdf
 
 # geom classes (also the contype bit of each class)
-TABLE, OBJECT, ARM, HAND, STATIC, FLOOR = 1, 2, 4, 8, 16, 32
-CLASS_NAMES = {TABLE: "table", OBJECT: "object", ARM: "arm", HAND: "hand", STATIC: "static", FLOOR: "floor"}
+# (FINGER: the hand's geoms that touch the object, RobotSpec.touch_root's subtree; HAND: the rest of the hand)
+TABLE, OBJECT, ARM, HAND, STATIC, FLOOR, FINGER = 1, 2, 4, 8, 16, 32, 64
+CLASS_NAMES = {TABLE: "table", OBJECT: "object", ARM: "arm", HAND: "hand", STATIC: "static", FLOOR: "floor", FINGER: "finger"}
 # what each class wants to collide with (conaffinity)
-AFFINITY = {TABLE: 0, FLOOR: 0, OBJECT: TABLE | FLOOR, ARM: TABLE, HAND: TABLE | OBJECT, STATIC: 0}
+AFFINITY = {TABLE: 0, FLOOR: 0, OBJECT: TABLE | FLOOR, ARM: TABLE, HAND: TABLE | OBJECT, STATIC: 0, FINGER: TABLE | OBJECT}
 
+
+#: the reference's table (and floor): pybullet_data's table.urdf and plane.urdf set 1.0
+TABLE_FRICTION = 1.0
+#: Sliding friction of a contact is Bullet's product of the two bodies' coefficients in the reference,
+#: MuJoCo's maximum here. Every contact of the object is with the hand, the table or the floor, so the
+#: scene gives the object's geoms this small coefficient and each partner the product it has with the
+#: object: a hand link ``mu_object * mu_link`` (RobotSpec.link_friction), the table and the floor
+#: ``mu_object * TABLE_FRICTION``; MuJoCo's maximum then is the product on every object contact.
+OBJECT_FRICTION = 1e-3
 
 INTEGRATORS = {"implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST, "euler": mujoco.mjtIntegrator.mjINT_EULER}
 
@@ -44,6 +55,12 @@ class SceneOptions:
     made from the model: turning it on in a model whose data already existed crashed
     ``mujoco.rollout`` (mujoco 4.1.0).
 
+    ``gripper_slot`` mounts the fingers of a robot with finger slots
+    (:class:`~nsmbs_jax.scenes.robots.FingerSlots`, Baxter: 1 to 4) in that slot; ``None`` (the
+    default) takes the slot the reference used with the object
+    (:attr:`~nsmbs_jax.scenes.objects.ObjectSpec.gripper_slot`), else the robot's default.
+    :meth:`Scene.gripper_slot` is the slot a scene was built with.
+
     ``integrator`` is ``"implicitfast"`` (the default: joint damping and actuator velocity terms
     taken implicitly) or ``"euler"`` (semi-implicit Euler; MuJoCo still takes joint damping
     implicitly). On MuJoCo Warp the implicit stage is 18 % of a 512-world step (H100), but Euler
@@ -60,6 +77,7 @@ class SceneOptions:
     extra_hold_s: float = 1.0
     sleep: bool = True
     integrator: str = "implicitfast"
+    gripper_slot: int | None = None
 
     def __post_init__(self):
         from ..errors import InputError
@@ -71,6 +89,21 @@ class SceneOptions:
             raise InputError(f"sleep must be true or false, got {self.sleep!r}")
         if self.integrator not in INTEGRATORS:
             raise InputError(f"integrator must be one of {', '.join(INTEGRATORS)}, got {self.integrator!r}")
+        if self.gripper_slot is not None and (isinstance(self.gripper_slot, bool) or not isinstance(self.gripper_slot, int)):
+            raise InputError(f"gripper slot must be an integer or none, got {self.gripper_slot!r}")
+
+
+def gripper_slot(robot: RobotSpec, obj: ObjectSpec, options: SceneOptions) -> int | None:
+    """The finger slot a scene of ``robot`` and ``obj`` mounts (None for a robot without slots): the
+    options' slot, else the object's reference slot for the robot, else the robot's default; a slot the
+    robot lacks is a one-line :class:`InputError`."""
+    slots = robot.finger_slots
+    if slots is None:
+        if options.gripper_slot is not None:
+            raise InputError(f"robot '{robot.name}' has no finger slots (gripper slot {options.gripper_slot} asked)")
+        return None
+    slot = options.gripper_slot if options.gripper_slot is not None else obj.gripper_slot.get(robot.name, slots.default)
+    return slots.check(slot, robot.name)
 
 
 @dataclass(frozen=True, eq=False)
@@ -94,6 +127,7 @@ class Scene:
     object_qpos_adr: int
     ee_body: int
     hand_root_body: int
+    touch_root_body: int
     robot_root_body: int
     table_geom: int
     floor_geom: int
@@ -121,6 +155,11 @@ class Scene:
         ``contact_factor``): MJX keeps that many of each contact dimension, MuJoCo Warp's pool that
         many a world."""
         return self.robot.contact_budget * self.obj.contact_factor
+
+    @property
+    def gripper_slot(self) -> int | None:
+        """The finger slot the gripper is mounted in (None: the robot has one mounting)."""
+        return gripper_slot(self.robot, self.obj, self.options)
 
     @property
     def start_key(self) -> int:
@@ -214,15 +253,21 @@ def _build_spec(robot: RobotSpec, obj: ObjectSpec, options: SceneOptions) -> muj
     root = spec.worldbody.bodies[0]
     root.pos = list(robot.base_pos)
     hand_links = set(_subtree_names(spec.body(robot.hand_root)))
+    touch_links = set(_subtree_names(spec.body(robot.touch_link)))
+    mu_obj = obj.friction_for(robot.name) * options.friction
     for body in spec.bodies:
         if body.name == "world":
             continue
         body.gravcomp = 1.0
         for g in body.geoms:
-            cls = HAND if body.name in hand_links else (STATIC if body.name in robot.static_links else ARM)
+            cls = (FINGER if body.name in touch_links else HAND if body.name in hand_links
+                   else STATIC if body.name in robot.static_links else ARM)
             _set_class(g, cls)
-            g.rgba = [0.55, 0.57, 0.62, 1] if cls != HAND else [0.25, 0.25, 0.28, 1]
-            g.friction = [options.friction, 0.005, 0.0001]
+            g.rgba = [0.55, 0.57, 0.62, 1] if cls not in (HAND, FINGER) else [0.25, 0.25, 0.28, 1]
+            if cls in (HAND, FINGER):  # see OBJECT_FRICTION
+                g.friction = [mu_obj * robot.friction(body.name), 0.005, 0.0001]
+            else:
+                g.friction = [robot.friction(body.name), 0.005, 0.0001]
     # joints: armature and damping so position servos are stiff and stable at a 5 ms step
     arm, grip = set(robot.arm_joints), set(robot.gripper.joints)
     for j in spec.joints:
@@ -230,20 +275,32 @@ def _build_spec(robot: RobotSpec, obj: ObjectSpec, options: SceneOptions) -> muj
             j.armature = 0.1 if robot.name != "pepper" else 0.01
             j.damping = [1.0 if robot.name != "pepper" else 0.1, 0, 0]
         elif j.name in grip:
-            j.armature = 0.001 if robot.name != "pepper" else 1e-4
+            default = 0.001 if robot.name != "pepper" else 1e-4
+            j.armature = robot.gripper.armature if robot.gripper.armature is not None else default
             j.damping = [0.1 if robot.name != "pepper" else 0.002, 0, 0]
+    slot = gripper_slot(robot, obj, options)
+    if slot is not None:  # move each finger's mount outward along its joint axis
+        fs = robot.finger_slots
+        for name in fs.fingers:
+            b = spec.body(name)
+            j = b.joints[0]
+            k = robot.gripper.joints.index(j.name)
+            opening = np.sign(robot.gripper.open[k] - robot.gripper.closed[k])
+            axis = opening * np.asarray(j.axis, float)
+            b.pos = (np.asarray(b.pos, float) + (slot - fs.urdf_slot) * fs.pitch * axis / np.linalg.norm(axis)).tolist()
     # world: floor, table, lights
     w = spec.worldbody
     spec.add_texture(name="grid", type=mujoco.mjtTexture.mjTEXTURE_2D, builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER,
                      rgb1=[0.85, 0.87, 0.9], rgb2=[0.75, 0.77, 0.8], width=256, height=256)
     spec.add_material(name="grid", textures=["", "grid"], texrepeat=[8, 8], reflectance=0.05)
     floor = w.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[4, 4, 0.05], material="grid")
+    floor.friction = [mu_obj * TABLE_FRICTION, 0.005, 0.0001]
     _set_class(floor, FLOOR)
     cx, cy, top = robot.table_center
     sx, sy = robot.table_size
     table = w.add_geom(name="table", type=mujoco.mjtGeom.mjGEOM_BOX, size=[sx / 2, sy / 2, 0.02],
                        pos=[cx, cy, top - 0.02], rgba=[0.6, 0.45, 0.3, 1])
-    table.friction = [options.friction, 0.005, 0.0001]
+    table.friction = [mu_obj * TABLE_FRICTION, 0.005, 0.0001]  # see OBJECT_FRICTION
     _set_class(table, TABLE)
     for dx in (-1, 1):  # legs: visual only
         for dy in (-1, 1):
@@ -257,19 +314,24 @@ def _build_spec(robot: RobotSpec, obj: ObjectSpec, options: SceneOptions) -> muj
     w.add_light(pos=[0.5, -0.5, 2.5], dir=[-0.2, 0.2, -1], diffuse=[0.7, 0.7, 0.7], castshadow=False)
     w.add_light(pos=[1.5, 1.0, 2.0], dir=[-0.5, -0.3, -1], diffuse=[0.4, 0.4, 0.4], castshadow=False)
     # object on the table, free
-    body = w.add_body(name="object", pos=[robot.object_xy[0], robot.object_xy[1], top])
+    yaw = robot.reference_yaw + obj.reference_yaw
+    body = w.add_body(name="object", pos=[robot.object_xy[0], robot.object_xy[1], top],
+                      quat=[np.cos(yaw / 2), 0, 0, np.sin(yaw / 2)])
     body.add_freejoint(name="object_free")
     obj.build(body)
     for b in _subtree_bodies(body):
         for g in b.geoms:
             _set_class(g, OBJECT)
-            g.friction = [options.friction, 0.005, 0.0001]
+            g.friction = [OBJECT_FRICTION, 0.005, 0.0001]
     # camera looking at the workspace between the robot base and the object
     ox, oy = robot.object_xy
     bx, by, _ = robot.base_pos
+    u = np.array([ox - bx, oy - by]) / np.hypot(ox - bx, oy - by)  # from the robot to the object
+    right = np.array([u[1], -u[0]])
     tgt = w.add_body(name="camera_target", pos=[(bx + 2 * ox) / 3, (by + 2 * oy) / 3, top + 0.25])
+    cam = np.array([ox, oy]) + 0.6 * u + 1.5 * right  # beside the robot's right, a little beyond the object
     w.add_camera(name="overview", mode=mujoco.mjtCamLight.mjCAMLIGHT_TARGETBODY, targetbody="camera_target",
-                 pos=[ox + 1.0, oy - 1.5, top + 0.9])
+                 pos=[cam[0], cam[1], top + 0.9])
     del tgt
     # actuators: position servos on arm joints, and on every gripper joint (one command drives all)
     for name, kp, kv in zip(robot.arm_joints, robot.arm_kp, robot.arm_kv):
@@ -282,7 +344,7 @@ def _build_spec(robot: RobotSpec, obj: ObjectSpec, options: SceneOptions) -> muj
         a.forcerange = [-eff, eff]
     for name, o, c in zip(robot.gripper.joints, robot.gripper.open, robot.gripper.closed):
         a = spec.add_actuator(name=f"act_{name}", target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
-        a.set_to_position(kp=robot.gripper.kp, kv=0.0)
+        a.set_to_position(kp=robot.gripper.kp, kv=robot.gripper.kv)
         j = spec.joint(name)
         a.ctrlrange = [min(j.range), max(j.range)]
         a.forcerange = [-robot.gripper.force, robot.gripper.force]
@@ -360,6 +422,7 @@ def build_scene(robot: str, obj: str, options: SceneOptions = SceneOptions()) ->
         ctrl_open=ctrl, ctrl_closed_grip=np.array(rspec.gripper.closed, float),
         object_body=obj_body, object_qpos_adr=int(model.jnt_qposadr[model.joint("object_free").id]),
         ee_body=model.body(rspec.ee_link).id, hand_root_body=model.body(rspec.hand_root).id,
+        touch_root_body=model.body(rspec.touch_link).id,
         robot_root_body=int(model.body_rootid[model.body(rspec.hand_root).id]),
         table_geom=model.geom("table").id, floor_geom=model.geom("floor").id,
         geom_class=geom_class, geom_part=geom_part, allowed_pairs=allowed,

@@ -7,7 +7,7 @@ The mug is truly hollow: inner wall, outer wall, bottom and handle are separate 
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Callable
 
 import mujoco
@@ -21,9 +21,21 @@ MUG_PARTS = ("inner", "outer", "bottom", "handle")
 
 @dataclass(frozen=True)
 class ObjectSpec:
-    """One object. ``contact_factor``: how many times the robot's ``contact_budget`` its scenes need
-    (``Scene.contact_budget``): a hand around the mug's walls and handle, each made of many boxes,
-    meets more contacts at once (MJX: 33 in Kuka's fixture grasp, 12 on the cube)."""
+    """One object.
+
+    Attributes:
+      contact_factor: how many times the robot's ``contact_budget`` its scenes need
+        (``Scene.contact_budget``): a hand around the mug's walls and handle, each made of many boxes,
+        meets more contacts at once (MJX: 33 in Kuka's fixture grasp, 12 on the cube).
+      friction: the object's sliding friction in the reference, by robot (key ``"*"``: every other
+        robot). The reference's physics (Bullet) multiplies the two bodies' coefficients; the scene
+        gives each of the object's contacts that product (``scenes.compose.OBJECT_FRICTION``).
+      reference_yaw: the yaw (rad) that turns the object as built here into the reference's object as
+        it lies in the reference's world (its mesh's axes): the mug's handle towards the world's -x,
+        the gamepad's long side along x with its grips towards -y.
+      gripper_slot: the finger slot the reference mounts on a robot's gripper for this object, by
+        robot (robots with :class:`~nsmbs_jax.scenes.robots.FingerSlots`; others use their default).
+    """
 
     name: str
     mass: float
@@ -32,6 +44,12 @@ class ObjectSpec:
     description: str
     has_parts: bool = False
     contact_factor: int = 1
+    friction: dict = field(default_factory=lambda: {"*": 1.0})
+    gripper_slot: dict = field(default_factory=dict)
+    reference_yaw: float = 0.0
+
+    def friction_for(self, robot: str) -> float:
+        return float(self.friction.get(robot, self.friction["*"]))
 
 
 def _geom(body, name, kind, size, pos=(0, 0, 0), quat=(1, 0, 0, 0), mass=None, rgba=(0.8, 0.4, 0.2, 1)):
@@ -76,7 +94,7 @@ def build_mug(body, n_sides: int = 8):
     for k in range(2):
         _geom(parts["bottom"], f"mug_bottom_{k}", BOX, (ab, ab, bottom / 2), (0, 0, bottom / 2), _zrot(k * np.pi / 4),
               mass=0.025, rgba=color["bottom"])
-    # handle on +y... placed on the -y side so that it faces the robots' left arms
+    # the handle on the -y side (ObjectSpec.reference_yaw turns it as the reference's mug lies)
     r_h, y0 = 0.0055, -(apothem_out + 0.002)
     y1 = y0 - 0.03
     hq = (np.cos(np.pi / 4), np.sin(np.pi / 4), 0, 0)  # capsule axis along y
@@ -116,12 +134,18 @@ def build_gamepad(body):
 
 
 OBJECTS: dict[str, ObjectSpec] = {
-    "cube": ObjectSpec("cube", 0.1, (0.055, 0.055, 0.055), build_cube, "5.5 cm cube, 0.1 kg"),
-    "sphere": ObjectSpec("sphere", 0.1, (0.055, 0.055, 0.055), build_sphere, "5.5 cm ball, 0.1 kg"),
+    # frictions and slots: the reference's get_object() of each robot's environment and the objects'
+    # URDFs (<contact> and <baxter slot=...> tags); an object without a value has Bullet's default 0.5
+    "cube": ObjectSpec("cube", 0.1, (0.055, 0.055, 0.055), build_cube, "5.5 cm cube, 0.1 kg",
+                       friction={"kuka_iiwa14": 0.8, "*": 0.5}),
+    "sphere": ObjectSpec("sphere", 0.1, (0.055, 0.055, 0.055), build_sphere, "5.5 cm ball, 0.1 kg",
+                         friction={"kuka_iiwa14": 0.7, "*": 0.8}),
     "mug": ObjectSpec("mug", 0.2, (0.08, 0.12, 0.11), build_mug, "hollow mug with handle, 8 x 11 cm, 0.2 kg", has_parts=True,
-                      contact_factor=2),
-    "pin": ObjectSpec("pin", 0.1, (0.07, 0.07, 0.13), build_pin, "standing miniature bowling pin, 13 cm, 0.1 kg"),
-    "gamepad": ObjectSpec("gamepad", 0.2, (0.1, 0.16, 0.07), build_gamepad, "gamepad with two grips, 16 x 10 x 7 cm, 0.2 kg"),
+                      contact_factor=2, friction={"*": 0.5}, gripper_slot={"baxter": 2}, reference_yaw=-np.pi / 2),
+    "pin": ObjectSpec("pin", 0.1, (0.07, 0.07, 0.13), build_pin, "standing miniature bowling pin, 13 cm, 0.1 kg",
+                      friction={"*": 1.0}, gripper_slot={"baxter": 2}),
+    "gamepad": ObjectSpec("gamepad", 0.2, (0.1, 0.16, 0.07), build_gamepad, "gamepad with two grips, 16 x 10 x 7 cm, 0.2 kg",
+                          friction={"*": 1.0}, reference_yaw=np.pi / 2),
 }
 
 

@@ -6,6 +6,7 @@ self-contacts, episode length, speed caps, base and table placement) is written 
 """
 from __future__ import annotations
 
+import math
 import os
 from dataclasses import dataclass, field
 
@@ -14,6 +15,10 @@ from ..errors import InputError
 MODELS_DIR = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", "models"))
 if not os.path.isdir(MODELS_DIR):  # installed without the source tree: the data files sit in the package
     MODELS_DIR = os.path.join(os.path.dirname(__file__), "..", "_models")
+
+
+#: Bullet's sliding friction of a body whose description sets none (the reference's engine)
+BULLET_FRICTION = 0.5
 
 
 @dataclass(frozen=True)
@@ -25,6 +30,33 @@ class GripperSpec:
     closed: tuple[float, ...]
     kp: float
     force: float  # actuator force (or torque) limit per joint
+    kv: float = 0.0  # servo damping per joint
+    armature: float | None = None  # reflected inertia per joint (None: the scene's default)
+
+
+@dataclass(frozen=True)
+class FingerSlots:
+    """Where a parallel gripper's fingers may be mounted: ``count`` slots ``pitch`` apart, numbered
+    from 1 (innermost). The URDF mounts them in slot ``urdf_slot``; slot ``s`` moves each finger body
+    ``(s - urdf_slot) * pitch`` outward along its joint's axis, so both stroke ends move by that much.
+
+    Attributes:
+      fingers: the two finger bodies.
+      count, pitch, urdf_slot: as above.
+      default: the slot of an object that names none (the reference's default).
+    """
+
+    fingers: tuple[str, str]
+    count: int
+    pitch: float
+    urdf_slot: int
+    default: int
+
+    def check(self, slot: int, robot: str) -> int:
+        """``slot`` if it is one of this gripper's, else a one-line :class:`InputError`."""
+        if isinstance(slot, bool) or not isinstance(slot, int) or not 1 <= slot <= self.count:
+            raise InputError(f"gripper slot must be an integer from 1 to {self.count} for {robot}, got {slot!r}")
+        return slot
 
 
 @dataclass(frozen=True)
@@ -39,15 +71,31 @@ class RobotSpec:
       speed_limits: cap on the commanded joint speed (rad/s), per arm joint.
       arm_kp: position-servo stiffness per arm joint (N m / rad); damping is ``arm_kv``.
       gripper: the gripper's joints and commands.
+      link_friction: sliding friction of the robot's links in the reference, by link (key ``"*"``:
+        every other link; without it ``BULLET_FRICTION``, the reference engine's default). A contact of a hand link with the
+        object has the product of the two (Bullet's rule; see :func:`~nsmbs_jax.scenes.compose`).
+      finger_slots: the gripper's finger mounting slots (:class:`FingerSlots`), or None for a gripper
+        of one mounting; an object may name the slot the reference used with it
+        (:attr:`~nsmbs_jax.scenes.objects.ObjectSpec.gripper_slot`).
       ee_link: link whose origin is the gripper's tool point (b3) and orientation (b2, b4).
-      hand_root: link whose subtree counts as "the gripper" for touching.
+      hand_root: link whose subtree is the gripper (its geoms collide with the object).
+      touch_root: link whose subtree touches the object (touch, penetration, mug parts): the
+        reference's contact links (Baxter: the gripper base and fingers; Kuka and Pepper: the fingers
+        alone); None: ``hand_root``.
       static_links: robot links that never move (torso, pedestal, frozen arms): self-collision partners.
       self_collision: pairs (moving links, partner links) whose contact invalidates an episode.
       allowed_self_contacts: link pairs whose contact is harmless (not tested at all).
       episode_s: reference episode length T (seconds).
+      control_steps: the control steps of the reference's episode (its controller sets new joint
+        targets this many times in T): the knots of the authors' interpolation sit on them
+        (:func:`~nsmbs_jax.policy.quadratic_spline_basis`).
       base_pos: world position of the URDF root link.
       table_center, table_size: table top centre (x, y, z of the top surface) and full size (x, y).
       object_xy: where the object stands on the table (world x, y).
+      reference_yaw: the yaw (rad) of the reference's world frame in this scene's frame: the reference
+        spawns every object unrotated in its world (so here it stands turned by this much, plus its
+        :attr:`~nsmbs_jax.scenes.objects.ObjectSpec.reference_yaw`), and b1's clipping box lies in
+        that frame (:func:`~nsmbs_jax.outcome.episode_outcome`).
       cannot_grasp: objects this robot is known not to hold, with the reason.
       listed_contacts: whether the native backend steps the scene with every contact pair listed
         (:func:`~nsmbs_jax.scenes.compose.list_contact_pairs`, the same bits): 11 to 18 % fewer
@@ -80,19 +128,32 @@ class RobotSpec:
     static_links: tuple[str, ...]
     self_collision: tuple[tuple[tuple[str, ...], tuple[str, ...]], ...]
     episode_s: float
+    control_steps: int
     base_pos: tuple[float, float, float]
     table_center: tuple[float, float, float]
     table_size: tuple[float, float]
     object_xy: tuple[float, float]
+    reference_yaw: float
     allowed_self_contacts: tuple[tuple[str, str], ...] = ()
     cannot_grasp: dict = field(default_factory=dict)
     description: str = ""
     listed_contacts: bool = True
     contact_budget: int = 32
+    finger_slots: FingerSlots | None = None
+    touch_root: str | None = None
+    link_friction: dict = field(default_factory=dict)
+
+    def friction(self, link: str) -> float:
+        """The reference's sliding friction of ``link`` (:attr:`link_friction`)."""
+        return float(self.link_friction.get(link, self.link_friction.get("*", BULLET_FRICTION)))
 
     @property
     def urdf_path(self) -> str:
         return os.path.join(MODELS_DIR, self.urdf)
+
+    @property
+    def touch_link(self) -> str:
+        return self.touch_root or self.hand_root
 
     @property
     def n_dof(self) -> int:
@@ -104,11 +165,9 @@ class RobotSpec:
 
 
 _BAXTER_ARM = ("left_s0", "left_s1", "left_e0", "left_e1", "left_w0", "left_w1", "left_w2")
-_BAXTER_HAND = ("left_hand", "left_gripper_base", "l_gripper_l_finger", "l_gripper_r_finger")
-_KUKA_HAND = ("gripper_base", "left_finger", "left_finger_base", "left_finger_tip",
-              "right_finger", "right_finger_base", "right_finger_tip")
+_BAXTER_FINGERS = ("l_gripper_l_finger", "l_gripper_l_finger_tip", "l_gripper_r_finger", "l_gripper_r_finger_tip")
+_BAXTER_STATIC = ("torso", "pedestal", "collision_head_link_1", "collision_head_link_2", "right_arm_static")
 _PEPPER_FINGERS = tuple(f"LFinger{i}{k}" for i in (1, 2, 3, 4) for k in (1, 2, 3)) + ("LThumb1", "LThumb2")
-_PEPPER_HAND = ("l_wrist",) + tuple(f"{j}_link" for j in _PEPPER_FINGERS)
 
 ROBOTS: dict[str, RobotSpec] = {
     "baxter": RobotSpec(
@@ -120,22 +179,38 @@ ROBOTS: dict[str, RobotSpec] = {
         speed_limits=(0.195, 0.195, 0.195, 0.195, 0.52, 0.52, 0.52),
         arm_kp=(600, 800, 300, 300, 80, 80, 40),
         arm_kv=(60, 80, 30, 30, 8, 8, 4),
+        # 100 N a finger as the reference (effort max(100 * limit_scale, 100)); the servo is stiff enough
+        # to squeeze with it: 20 N at 1 cm short of closed (pybullet's position motor pushes up to the limit)
         gripper=GripperSpec(joints=("l_gripper_l_finger_joint", "l_gripper_r_finger_joint"),
-                            open=(0.020833, 0.020833), closed=(0.0, 0.0), kp=400.0, force=20.0),
+                            open=(0.020833, 0.020833), closed=(0.0, 0.0), kp=2000.0, kv=10.0, force=100.0,
+                            armature=0.05),
+        finger_slots=FingerSlots(fingers=("l_gripper_l_finger", "l_gripper_r_finger"), count=4, pitch=0.0095,
+                                 urdf_slot=3, default=3),
+        link_friction={"l_gripper_l_finger_tip": 1.0, "l_gripper_r_finger_tip": 1.0},  # change_dynamics
         ee_link="left_grasp_point",
         hand_root="left_gripper_base",
-        static_links=("torso", "pedestal", "collision_head_link_1", "collision_head_link_2", "right_arm_static"),
+        static_links=_BAXTER_STATIC,
+        # the reference stops an episode at any robot-robot contact outside its short exclusion list;
+        # these are the pairs its random episodes meet (benchmarks/reference_side_by_side.py): the
+        # elbow against the head, the forearm, wrist, hand and fingers against the torso, pedestal,
+        # head and frozen right arm, the gripper against the shoulder, the elbow against the forearm
         self_collision=(
-            (("left_upper_forearm_visual", "left_wrist", "left_gripper_base"),
-             ("torso", "pedestal", "collision_head_link_1", "collision_head_link_2", "right_arm_static")),
-            (("left_gripper_base",), ("left_upper_shoulder", "left_lower_shoulder")),
+            (("left_upper_elbow_visual", "left_upper_forearm_visual", "left_lower_forearm", "left_wrist", "left_hand",
+              "left_gripper_base") + _BAXTER_FINGERS, _BAXTER_STATIC),
+            (("left_gripper_base",) + _BAXTER_FINGERS, ("left_upper_shoulder", "left_lower_shoulder")),
+            (("left_upper_elbow_visual",), ("left_upper_forearm_visual",)),
         ),
-        allowed_self_contacts=(("l_gripper_l_finger", "l_gripper_r_finger"),),
+        allowed_self_contacts=tuple((a, b) for a in _BAXTER_FINGERS[:2] for b in _BAXTER_FINGERS[2:]),
         episode_s=8.33,
-        base_pos=(0.0, 0.0, 0.93),
-        table_center=(0.85, 0.2, 0.76),
-        table_size=(0.6, 1.2),
-        object_xy=(0.75, 0.3),
+        control_steps=200,  # 10 Bullet steps of 1/240 s each
+        # the reference's scene (baxter_grasping.py, robot_grasping.py): the root 0.925 m above the floor,
+        # pybullet_data's 1.5 x 1 m table with its top 0.76 m high and its near edge 0.7 m in front of
+        # the root, and the object 0.92 m in front of the root on its centre line
+        base_pos=(0.0, 0.0, 0.925),
+        table_center=(1.2, 0.0, 0.76),
+        table_size=(1.0, 1.5),
+        object_xy=(0.92, 0.0),
+        reference_yaw=-math.pi / 2,  # the reference's Baxter faces its world's +y
     ),
     "kuka_iiwa14": RobotSpec(
         name="kuka_iiwa14",
@@ -151,6 +226,8 @@ ROBOTS: dict[str, RobotSpec] = {
                             open=(-0.3, 0.3, 0.0, 0.0), closed=(0.05, -0.05, 0.0, 0.0), kp=20.0, force=5.0),
         ee_link="grasp_point",
         hand_root="gripper_base",
+        touch_root="gripper_fingers",  # the reference's contact links 8-13: fingers, not the gripper base
+        link_friction={"left_finger_tip": 0.8, "right_finger_tip": 0.8},  # kuka_gripper_end_effector.sdf
         static_links=("lbr_iiwa_link_0",),
         self_collision=(
             (("gripper_base", "left_finger_base", "right_finger_base"), ("lbr_iiwa_link_0", "lbr_iiwa_link_1", "lbr_iiwa_link_2")),
@@ -158,10 +235,14 @@ ROBOTS: dict[str, RobotSpec] = {
         ),
         allowed_self_contacts=(("left_finger_tip", "right_finger_tip"),),
         episode_s=8.33,
-        base_pos=(0.0, 0.0, 0.70),
-        table_center=(0.75, 0.0, 0.70),
-        table_size=(0.8, 1.2),
-        object_xy=(0.6, 0.0),
+        control_steps=2000,  # one Bullet step of 1/240 s each
+        # the reference's scene (kuka_grasping.py): the base 0.5 m above the floor, the 1.5 x 1 m table's
+        # top 0.3 m above the base, the object at (0.1, 0.6) from the base, the table centre at (0.1, 0.9)
+        base_pos=(0.0, 0.0, 0.5),
+        table_center=(0.1, 0.9, 0.8),
+        table_size=(1.5, 1.0),
+        object_xy=(0.1, 0.6),
+        reference_yaw=0.0,  # the reference's Kuka stands unrotated in its world
     ),
     "pepper": RobotSpec(
         name="pepper",
@@ -175,17 +256,27 @@ ROBOTS: dict[str, RobotSpec] = {
         gripper=GripperSpec(joints=_PEPPER_FINGERS, open=(0.872665,) * 14, closed=(0.0,) * 14, kp=0.5, force=0.144),
         ee_link="l_grasp_point",
         hand_root="l_wrist",
+        touch_root="l_fingers",  # the reference's contact links 36-49: the 14 finger links
+        # the reference's links have Bullet's 0.5 (none set in qibullet's URDF); with it, the product on
+        # the cube and the mug is 0.25 and this hand of primitives holds nothing (docs/fidelity.md), so
+        # the fingers keep 1.0 and the object's own coefficient is the pair's
+        link_friction={"*": 1.0},
         static_links=("Tibia", "torso", "Head", "right_arm_static"),
         self_collision=(
             (("LForeArm", "l_wrist"), ("Tibia", "torso", "Head", "right_arm_static")),
         ),
         episode_s=6.25,
+        control_steps=1500,  # one Bullet step of 1/240 s each
         listed_contacts=False,
         contact_budget=64,
+        # the reference's scene (pepper_grasping.py, qibullet's PepperVirtual): the root on the floor,
+        # the 1.5 x 1 m table's top 0.8 m high, its near edge 0.25 m in front of the root, and the
+        # object 0.3 m in front of the root and 0.2 m to its left
         base_pos=(0.0, 0.0, 0.0),
-        table_center=(0.37, 0.15, 0.60),
-        table_size=(0.4, 0.8),
-        object_xy=(0.22, 0.17),
+        table_center=(0.75, 0.2, 0.8),
+        table_size=(1.0, 1.5),
+        object_xy=(0.3, 0.2),
+        reference_yaw=-math.pi / 2,  # the reference's Pepper faces its world's +y
         # an empirical finding, not a proof: a fixture found later makes test_evaluate fail until this goes
         cannot_grasp={
             "sphere": "no grasp in about 84,000 evaluations (NSMBS, 8 seeds x 80 to 250 generations; shaped-"

@@ -4,8 +4,13 @@ Rethink Robotics Baxter, left arm live, with the electric parallel gripper, for 
 Kinematics, limits, masses and inertias of torso, pedestal, head and left arm: Rethink's
 baxter_description (baxter_base.urdf.xacro, as shipped converted in robosuite 1.5.2
 bullet_data/baxter_description/urdf/baxter_arm.urdf). Collision cylinders and head spheres are the
-published ones; torso, pedestal and the frozen right arm (untucked pose, mirrored) are primitives.
-Electric gripper: prismatic fingers 0 .. 0.020833 m each (rethink_ee_description), long fingers.
+published ones; torso and pedestal are boxes laid over the convex hulls of the reference's collision
+meshes (base_link_collision.DAE, pedestal_link_collision.DAE: Bullet collides a moving link's mesh by
+its hull), and the frozen right arm (untucked pose, mirrored) is four capsules.
+Electric gripper: the reference's rethink_electric_gripper.xacro with extended_narrow fingers and
+basic_soft tips (the authors' grab-babling baxter_description): gripper base 0.025 m above the hand,
+prismatic fingers 0 .. 0.020833 m each (100 N), finger mounts in slot 3 (each finger 0.008 m off the
+axis; nsmbs_jax.scenes.robots.FingerSlots moves them to the other slots, 0.0095 m apart).
 Cylinders become capsules of the same overall length in the project's URDF->MJCF converter.
 -->
 <robot name="baxter">
@@ -13,8 +18,12 @@ Cylinders become capsules of the same overall length in the project's URDF->MJCF
   </link>
   <link name="torso">
     <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="35.3365"/><inertia ixx="1.84916" ixy="-0.000354" ixz="-0.154188" iyy="1.66267" iyz="0.003292" izz="0.802239"/></inertial>
-    <collision><origin xyz="-0.07 0 0.19" rpy="0 0 0"/><geometry><box size="0.3 0.24 0.55"/></geometry></collision>
-    <visual><origin xyz="-0.07 0 0.19" rpy="0 0 0"/><geometry><box size="0.3 0.24 0.55"/></geometry></visual>
+    <collision><origin xyz="-0.009 0 0.069" rpy="0 0 0"/><geometry><box size="0.418 0.672 0.262"/></geometry></collision>
+    <visual><origin xyz="-0.009 0 0.069" rpy="0 0 0"/><geometry><box size="0.418 0.672 0.262"/></geometry></visual>
+    <collision><origin xyz="0.005 0 0.4" rpy="0 0 0"/><geometry><box size="0.37 0.452 0.4"/></geometry></collision>
+    <visual><origin xyz="0.005 0 0.4" rpy="0 0 0"/><geometry><box size="0.37 0.452 0.4"/></geometry></visual>
+    <collision><origin xyz="-0.004 0 0.7375" rpy="0 0 0"/><geometry><box size="0.292 0.164 0.275"/></geometry></collision>
+    <visual><origin xyz="-0.004 0 0.7375" rpy="0 0 0"/><geometry><box size="0.292 0.164 0.275"/></geometry></visual>
   </link>
   <joint name="torso_t0" type="fixed">
     <parent link="base"/><child link="torso"/>
@@ -22,10 +31,12 @@ Cylinders become capsules of the same overall length in the project's URDF->MJCF
   </joint>
   <link name="pedestal">
     <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="60.864"/><inertia ixx="5.06359" ixy="0.00103417" ixz="0.801996" iyy="6.08689" iyz="0.00105311" izz="4.96192"/></inertial>
-    <collision><origin xyz="-0.05 0 -0.45" rpy="3.14159 -0 0"/><geometry><cylinder radius="0.12" length="0.84"/></geometry></collision>
-    <visual><origin xyz="-0.05 0 -0.45" rpy="3.14159 -0 0"/><geometry><cylinder radius="0.12" length="0.84"/></geometry></visual>
-    <collision><origin xyz="-0.05 0 -0.9" rpy="0 0 0"/><geometry><box size="0.7 0.7 0.06"/></geometry></collision>
-    <visual><origin xyz="-0.05 0 -0.9" rpy="0 0 0"/><geometry><box size="0.7 0.7 0.06"/></geometry></visual>
+    <collision><origin xyz="-0.0425 0 -0.712" rpy="0 0 0"/><geometry><box size="0.919 0.832 0.424"/></geometry></collision>
+    <visual><origin xyz="-0.0425 0 -0.712" rpy="0 0 0"/><geometry><box size="0.919 0.832 0.424"/></geometry></visual>
+    <collision><origin xyz="-0.035 0 -0.39" rpy="0 0 0"/><geometry><box size="0.73 0.66 0.22"/></geometry></collision>
+    <visual><origin xyz="-0.035 0 -0.39" rpy="0 0 0"/><geometry><box size="0.73 0.66 0.22"/></geometry></visual>
+    <collision><origin xyz="0 0 -0.171" rpy="0 0 0"/><geometry><box size="0.5 0.5 0.218"/></geometry></collision>
+    <visual><origin xyz="0 0 -0.171" rpy="0 0 0"/><geometry><box size="0.5 0.5 0.218"/></geometry></visual>
   </link>
   <joint name="pedestal_fixed" type="fixed">
     <parent link="torso"/><child link="pedestal"/>
@@ -168,48 +179,70 @@ Cylinders become capsules of the same overall length in the project's URDF->MJCF
     <origin xyz="0 0 0.11355" rpy="0 0 0"/>
   </joint>
   <link name="left_gripper_base">
-    <inertial><origin xyz="0 0 0.012" rpy="0 0 0"/><mass value="0.3"/><inertia ixx="0.000265625" ixy="0" ixz="0" iyy="7.8125e-05" iyz="0" izz="0.0003125"/></inertial>
-    <collision><origin xyz="0 0 0.0125" rpy="0 0 0"/><geometry><box size="0.05 0.1 0.025"/></geometry></collision>
-    <visual><origin xyz="0 0 0.0125" rpy="0 0 0"/><geometry><box size="0.05 0.1 0.025"/></geometry></visual>
+    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.3"/><inertia ixx="0.000313" ixy="0" ixz="0" iyy="0.000126" iyz="0" izz="0.000313"/></inertial>
+    <collision><origin xyz="0 0 0" rpy="-1.5708 3.14159 0"/><geometry><cylinder radius="0.029" length="0.1"/></geometry></collision>
+    <visual><origin xyz="0 0 0" rpy="-1.5708 3.14159 0"/><geometry><cylinder radius="0.029" length="0.1"/></geometry></visual>
   </link>
   <joint name="left_gripper_base" type="fixed">
     <parent link="left_hand"/><child link="left_gripper_base"/>
-    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <origin xyz="0 0 0.025" rpy="0 0 0"/>
   </joint>
   <link name="left_gripper">
     <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.0001"/><inertia ixx="1e-08" ixy="0" ixz="0" iyy="1e-08" iyz="0" izz="1e-08"/></inertial>
   </link>
   <joint name="left_endpoint" type="fixed">
     <parent link="left_gripper_base"/><child link="left_gripper"/>
-    <origin xyz="0 0 0.025" rpy="0 0 0"/>
+    <origin xyz="0 0 0.1327" rpy="0 0 0"/>
   </joint>
   <link name="left_grasp_point">
   </link>
   <joint name="left_grasp_point_fixed" type="fixed">
     <parent link="left_gripper_base"/><child link="left_grasp_point"/>
-    <origin xyz="0 0 0.105" rpy="0 0 0"/>
+    <origin xyz="0 0 0.1177" rpy="0 0 0"/>
   </joint>
   <link name="l_gripper_l_finger">
-    <inertial><origin xyz="0 0 0.05" rpy="0 0 0"/><mass value="0.02"/><inertia ixx="1.67733e-05" ixy="0" ixz="0" iyy="1.73333e-05" iyz="0" izz="7.73333e-07"/></inertial>
-    <collision><origin xyz="0 0 0.05" rpy="0 0 0"/><geometry><box size="0.02 0.008 0.1"/></geometry></collision>
-    <visual><origin xyz="0 0 0.05" rpy="0 0 0"/><geometry><box size="0.02 0.008 0.1"/></geometry></visual>
+    <inertial><origin xyz="0 0.01725 0.0615" rpy="0 0 0"/><mass value="0.02"/><inertia ixx="2.15e-05" ixy="0" ixz="0" iyy="2.13e-05" iyz="0" izz="4.7e-07"/></inertial>
+    <collision><origin xyz="0 0.01725 0.0615" rpy="0 0 0"/><geometry><box size="0.01 0.0135 0.1127"/></geometry></collision>
+    <visual><origin xyz="0 0.01725 0.0615" rpy="0 0 0"/><geometry><box size="0.01 0.0135 0.1127"/></geometry></visual>
+    <collision><origin xyz="-0.005 -0.003 0.0083" rpy="0 0 0"/><geometry><box size="0.01 0.04999 0.017"/></geometry></collision>
+    <visual><origin xyz="-0.005 -0.003 0.0083" rpy="0 0 0"/><geometry><box size="0.01 0.04999 0.017"/></geometry></visual>
   </link>
   <joint name="l_gripper_l_finger_joint" type="prismatic">
     <parent link="left_gripper_base"/><child link="l_gripper_l_finger"/>
-    <origin xyz="0 0.013 0.025" rpy="0 0 0"/>
+    <origin xyz="0 0.008 0.02" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="0" upper="0.020833" effort="20" velocity="0.05"/>
+    <limit lower="0" upper="0.020833" effort="100" velocity="0.65"/>
+  </joint>
+  <link name="l_gripper_l_finger_tip">
+    <inertial><origin xyz="0 -0.0045 -0.015" rpy="0 0 0"/><mass value="0.01"/><inertia ixx="1.18e-06" ixy="0" ixz="0" iyy="1.35e-06" iyz="0" izz="2.5e-07"/></inertial>
+    <collision><origin xyz="0 -0.0045 -0.015" rpy="0 0 0"/><geometry><box size="0.016 0.007 0.037"/></geometry></collision>
+    <visual><origin xyz="0 -0.0045 -0.015" rpy="0 0 0"/><geometry><box size="0.016 0.007 0.037"/></geometry></visual>
+  </link>
+  <joint name="l_gripper_l_finger_tip_joint" type="fixed">
+    <parent link="l_gripper_l_finger"/><child link="l_gripper_l_finger_tip"/>
+    <origin xyz="0 0.01725 0.1127" rpy="0 0 0"/>
   </joint>
   <link name="l_gripper_r_finger">
-    <inertial><origin xyz="0 0 0.05" rpy="0 0 0"/><mass value="0.02"/><inertia ixx="1.67733e-05" ixy="0" ixz="0" iyy="1.73333e-05" iyz="0" izz="7.73333e-07"/></inertial>
-    <collision><origin xyz="0 0 0.05" rpy="0 0 0"/><geometry><box size="0.02 0.008 0.1"/></geometry></collision>
-    <visual><origin xyz="0 0 0.05" rpy="0 0 0"/><geometry><box size="0.02 0.008 0.1"/></geometry></visual>
+    <inertial><origin xyz="0 -0.01725 0.0615" rpy="0 0 0"/><mass value="0.02"/><inertia ixx="2.15e-05" ixy="0" ixz="0" iyy="2.13e-05" iyz="0" izz="4.7e-07"/></inertial>
+    <collision><origin xyz="0 -0.01725 0.0615" rpy="0 0 0"/><geometry><box size="0.01 0.0135 0.1127"/></geometry></collision>
+    <visual><origin xyz="0 -0.01725 0.0615" rpy="0 0 0"/><geometry><box size="0.01 0.0135 0.1127"/></geometry></visual>
+    <collision><origin xyz="0.005 0.003 0.0083" rpy="0 0 0"/><geometry><box size="0.01 0.04999 0.017"/></geometry></collision>
+    <visual><origin xyz="0.005 0.003 0.0083" rpy="0 0 0"/><geometry><box size="0.01 0.04999 0.017"/></geometry></visual>
   </link>
   <joint name="l_gripper_r_finger_joint" type="prismatic">
     <parent link="left_gripper_base"/><child link="l_gripper_r_finger"/>
-    <origin xyz="0 -0.013 0.025" rpy="0 0 0"/>
+    <origin xyz="0 -0.008 0.02" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>
-    <limit lower="0" upper="0.020833" effort="20" velocity="0.05"/>
+    <limit lower="0" upper="0.020833" effort="100" velocity="0.65"/>
+  </joint>
+  <link name="l_gripper_r_finger_tip">
+    <inertial><origin xyz="0 0.0045 -0.015" rpy="0 0 0"/><mass value="0.01"/><inertia ixx="1.18e-06" ixy="0" ixz="0" iyy="1.35e-06" iyz="0" izz="2.5e-07"/></inertial>
+    <collision><origin xyz="0 0.0045 -0.015" rpy="0 0 0"/><geometry><box size="0.016 0.007 0.037"/></geometry></collision>
+    <visual><origin xyz="0 0.0045 -0.015" rpy="0 0 0"/><geometry><box size="0.016 0.007 0.037"/></geometry></visual>
+  </link>
+  <joint name="l_gripper_r_finger_tip_joint" type="fixed">
+    <parent link="l_gripper_r_finger"/><child link="l_gripper_r_finger_tip"/>
+    <origin xyz="0 -0.01725 0.1127" rpy="0 0 0"/>
   </joint>
   <link name="right_arm_static">
     <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.0001"/><inertia ixx="1e-08" ixy="0" ixz="0" iyy="1e-08" iyz="0" izz="1e-08"/></inertial>

@@ -5,7 +5,8 @@ Kinematics (joint origins, axes, limits), link masses and inertias: pybullet_dat
 (the arm the paper used). Gripper layout: pybullet_data/kuka_iiwa/kuka_with_gripper2.sdf (finger pivots
 0.089 m above link 7, fingers rotate about y, tips about y), centred on the flange axis.
 Collision shapes are primitives: cylinders here become capsules of the same overall length in the
-project's URDF->MJCF converter; boxes stay boxes.
+project's URDF->MJCF converter; boxes stay boxes. Arm joint efforts are the reference's (grab-babling
+kuka_grasping.py: 50 N m, J1 100, J6 1), not model.urdf's 300.
 -->
 <robot name="kuka_iiwa14">
   <link name="world_mount">
@@ -23,7 +24,7 @@ project's URDF->MJCF converter; boxes stay boxes.
     <parent link="lbr_iiwa_link_0"/><child link="lbr_iiwa_link_1"/>
     <origin xyz="0 0 0.1575" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-2.96705973" upper="2.96705973" effort="300" velocity="10"/>
+    <limit lower="-2.96705973" upper="2.96705973" effort="50" velocity="10"/>
   </joint>
   <link name="lbr_iiwa_link_1">
     <inertial><origin xyz="0 -0.03 0.12" rpy="0 0 0"/><mass value="4"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.09" iyz="0" izz="0.02"/></inertial>
@@ -34,7 +35,7 @@ project's URDF->MJCF converter; boxes stay boxes.
     <parent link="lbr_iiwa_link_1"/><child link="lbr_iiwa_link_2"/>
     <origin xyz="0 0 0.2025" rpy="1.5708 0 3.14159"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-2.0943951" upper="2.0943951" effort="300" velocity="10"/>
+    <limit lower="-2.0943951" upper="2.0943951" effort="100" velocity="10"/>
   </joint>
   <link name="lbr_iiwa_link_2">
     <inertial><origin xyz="0.0003 0.059 0.042" rpy="0 0 0"/><mass value="4"/><inertia ixx="0.05" ixy="0" ixz="0" iyy="0.018" iyz="0" izz="0.044"/></inertial>
@@ -45,7 +46,7 @@ project's URDF->MJCF converter; boxes stay boxes.
     <parent link="lbr_iiwa_link_2"/><child link="lbr_iiwa_link_3"/>
     <origin xyz="0 0.2045 0" rpy="1.5708 0 3.14159"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-2.96705973" upper="2.96705973" effort="300" velocity="10"/>
+    <limit lower="-2.96705973" upper="2.96705973" effort="50" velocity="10"/>
   </joint>
   <link name="lbr_iiwa_link_3">
     <inertial><origin xyz="0 0.03 0.13" rpy="0 0 0"/><mass value="3"/><inertia ixx="0.08" ixy="0" ixz="0" iyy="0.075" iyz="0" izz="0.01"/></inertial>
@@ -56,7 +57,7 @@ project's URDF->MJCF converter; boxes stay boxes.
     <parent link="lbr_iiwa_link_3"/><child link="lbr_iiwa_link_4"/>
     <origin xyz="0 0 0.2155" rpy="1.5708 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-2.0943951" upper="2.0943951" effort="300" velocity="10"/>
+    <limit lower="-2.0943951" upper="2.0943951" effort="50" velocity="10"/>
   </joint>
   <link name="lbr_iiwa_link_4">
     <inertial><origin xyz="0 0.067 0.034" rpy="0 0 0"/><mass value="2.7"/><inertia ixx="0.03" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.029"/></inertial>
@@ -67,7 +68,7 @@ project's URDF->MJCF converter; boxes stay boxes.
     <parent link="lbr_iiwa_link_4"/><child link="lbr_iiwa_link_5"/>
     <origin xyz="0 0.1845 0" rpy="-1.5708 3.14159 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-2.96705973" upper="2.96705973" effort="300" velocity="10"/>
+    <limit lower="-2.96705973" upper="2.96705973" effort="50" velocity="10"/>
   </joint>
   <link name="lbr_iiwa_link_5">
     <inertial><origin xyz="0.0001 0.021 0.076" rpy="0 0 0"/><mass value="1.7"/><inertia ixx="0.02" ixy="0" ixz="0" iyy="0.018" iyz="0" izz="0.005"/></inertial>
@@ -78,7 +79,7 @@ project's URDF->MJCF converter; boxes stay boxes.
     <parent link="lbr_iiwa_link_5"/><child link="lbr_iiwa_link_6"/>
     <origin xyz="0 0 0.2155" rpy="1.5708 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-2.0943951" upper="2.0943951" effort="300" velocity="10"/>
+    <limit lower="-2.0943951" upper="2.0943951" effort="50" velocity="10"/>
   </joint>
   <link name="lbr_iiwa_link_6">
     <inertial><origin xyz="0 0.0006 0.0004" rpy="0 0 0"/><mass value="1.8"/><inertia ixx="0.005" ixy="0" ixz="0" iyy="0.0036" iyz="0" izz="0.0047"/></inertial>
@@ -89,7 +90,7 @@ project's URDF->MJCF converter; boxes stay boxes.
     <parent link="lbr_iiwa_link_6"/><child link="lbr_iiwa_link_7"/>
     <origin xyz="0 0.081 0" rpy="-1.5708 3.14159 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-3.05432619" upper="3.05432619" effort="300" velocity="10"/>
+    <limit lower="-3.05432619" upper="3.05432619" effort="1" velocity="10"/>
   </joint>
   <link name="lbr_iiwa_link_7">
     <inertial><origin xyz="0 0 0.02" rpy="0 0 0"/><mass value="0.3"/><inertia ixx="0.001" ixy="0" ixz="0" iyy="0.001" iyz="0" izz="0.001"/></inertial>
@@ -117,7 +118,7 @@ project's URDF->MJCF converter; boxes stay boxes.
     <visual><origin xyz="0 0 0.04" rpy="0 0 0"/><geometry><box size="0.01 0.02 0.08"/></geometry></visual>
   </link>
   <joint name="base_left_finger_joint" type="revolute">
-    <parent link="gripper_base"/><child link="left_finger"/>
+    <parent link="gripper_fingers"/><child link="left_finger"/>
     <origin xyz="0 0 0.045" rpy="0 -0.05 0"/>
     <axis xyz="0 1 0"/>
     <limit lower="-0.4" upper="0.1" effort="10" velocity="1"/>
@@ -148,7 +149,7 @@ project's URDF->MJCF converter; boxes stay boxes.
     <visual><origin xyz="0 0 0.04" rpy="0 0 0"/><geometry><box size="0.01 0.02 0.08"/></geometry></visual>
   </link>
   <joint name="base_right_finger_joint" type="revolute">
-    <parent link="gripper_base"/><child link="right_finger"/>
+    <parent link="gripper_fingers"/><child link="right_finger"/>
     <origin xyz="0 0 0.045" rpy="0 0.05 0"/>
     <axis xyz="0 1 0"/>
     <limit lower="-0.1" upper="0.4" effort="10" velocity="1"/>
@@ -172,5 +173,12 @@ project's URDF->MJCF converter; boxes stay boxes.
     <origin xyz="-0.00340117 0 0.061753" rpy="0 -0.5 0"/>
     <axis xyz="0 1 0"/>
     <limit lower="-0.5" upper="0.5" effort="2" velocity="1"/>
+  </joint>
+  <!-- the fingers' common parent (no geometry): its subtree is what touches the object (the reference's contact links) -->
+  <link name="gripper_fingers">
+  </link>
+  <joint name="gripper_fingers_fixed" type="fixed">
+    <parent link="gripper_base"/><child link="gripper_fingers"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
 </robot>

@@ -119,7 +119,7 @@ cylinders become capsules of the same overall length in the project's URDF->MJCF
     <visual><origin xyz="0.007 0 0" rpy="-0 1.5708 0"/><geometry><cylinder radius="0.0065" length="0.027"/></geometry></visual>
   </link>
   <joint name="LFinger11" type="revolute">
-    <parent link="l_wrist"/><child link="LFinger11_link"/>
+    <parent link="l_fingers"/><child link="LFinger11_link"/>
     <origin xyz="0.0821 -0.0268 0.004" rpy="1.74402 1.04064 -0.0334335"/>
     <axis xyz="0 0 1"/>
     <limit lower="0" upper="0.872665" effort="0.144" velocity="12.56"/>
@@ -152,7 +152,7 @@ cylinders become capsules of the same overall length in the project's URDF->MJCF
     <visual><origin xyz="0.007 0 0" rpy="-0 1.5708 0"/><geometry><cylinder radius="0.0065" length="0.027"/></geometry></visual>
   </link>
   <joint name="LFinger21" type="revolute">
-    <parent link="l_wrist"/><child link="LFinger21_link"/>
+    <parent link="l_fingers"/><child link="LFinger21_link"/>
     <origin xyz="0.0873 -0.0073 0.006" rpy="1.5708 1.0472 -0.061086"/>
     <axis xyz="0 0 1"/>
     <limit lower="0" upper="0.872665" effort="0.144" velocity="12.56"/>
@@ -185,7 +185,7 @@ cylinders become capsules of the same overall length in the project's URDF->MJCF
     <visual><origin xyz="0.007 0 0" rpy="-0 1.5708 0"/><geometry><cylinder radius="0.0065" length="0.027"/></geometry></visual>
   </link>
   <joint name="LFinger31" type="revolute">
-    <parent link="l_wrist"/><child link="LFinger31_link"/>
+    <parent link="l_fingers"/><child link="LFinger31_link"/>
     <origin xyz="0.0833 0.0123 0.004" rpy="1.46636 1.04483 -0.029314"/>
     <axis xyz="0 0 1"/>
     <limit lower="0" upper="0.872665" effort="0.144" velocity="12.56"/>
@@ -218,7 +218,7 @@ cylinders become capsules of the same overall length in the project's URDF->MJCF
     <visual><origin xyz="0.007 0 0" rpy="-0 1.5708 0"/><geometry><cylinder radius="0.0065" length="0.027"/></geometry></visual>
   </link>
   <joint name="LFinger41" type="revolute">
-    <parent link="l_wrist"/><child link="LFinger41_link"/>
+    <parent link="l_fingers"/><child link="LFinger41_link"/>
     <origin xyz="0.074 0.0309 0" rpy="1.39757 1.04064 0.0683394"/>
     <axis xyz="0 0 1"/>
     <limit lower="0" upper="0.872665" effort="0.144" velocity="12.56"/>
@@ -251,7 +251,7 @@ cylinders become capsules of the same overall length in the project's URDF->MJCF
     <visual><origin xyz="0.009 0 0" rpy="-0 1.5708 0"/><geometry><cylinder radius="0.007" length="0.032"/></geometry></visual>
   </link>
   <joint name="LThumb1" type="revolute">
-    <parent link="l_wrist"/><child link="LThumb1_link"/>
+    <parent link="l_fingers"/><child link="LThumb1_link"/>
     <origin xyz="0.0482 -0.0357 -0.0199" rpy="-2.55836 0.80626 0.533978"/>
     <axis xyz="0 0 1"/>
     <limit lower="0" upper="0.872665" effort="0.144" velocity="12.56"/>
@@ -274,6 +274,13 @@ cylinders become capsules of the same overall length in the project's URDF->MJCF
   </link>
   <joint name="right_arm_frozen" type="fixed">
     <parent link="torso"/><child link="right_arm_static"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+  </joint>
+  <!-- the fingers' common parent (no geometry): its subtree is what touches the object (the reference's contact links) -->
+  <link name="l_fingers">
+  </link>
+  <joint name="l_fingers_fixed" type="fixed">
+    <parent link="l_wrist"/><child link="l_fingers"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
 </robot>

@@ -1,0 +1,291 @@
+"""The same random genomes in the authors' pybullet Baxter environment and in ours: how often each
+touches and grasps the object, and how often the reference stops an episode at a self-collision.
+
+The reference side needs the authors' repository (``aamorel/grab-babling``, branch ``yakumo``, its
+``gym-grabbing`` folder) and a Python with pybullet 3.2.7, numpy, scipy, pyquaternion and torch
+(imported by their package, unused here); it is not a dependency of nsmbs_jax. Their environment
+imports gym, scikit-learn and stable-baselines3 for learning code no episode runs: empty stand-ins
+are put in their place. Three visual meshes their repository stores outside git (the Baxter torso and
+pedestal, the gripper with fingers, the gamepad's visual) may be missing from a checkout: pybullet
+refuses a URDF with a missing visual mesh, so give one with ``--mesh-stand-in FILE`` (any mesh; it
+is drawn, never collided).
+
+    # 1. genomes (uniform in [-1, 1], rounded to 3 decimals as their evaluation does; or --near OBJECT:
+    #    the object's known grasp and its neighbours)
+    python benchmarks/reference_side_by_side.py genomes --n 400 --seed 0 -o g.npy
+    # 2. the reference, with the pybullet Python
+    PYBULLET_PYTHON benchmarks/reference_side_by_side.py reference --grab GRAB --object cube -g g.npy -o ref_cube.json
+    # 3. ours, same genomes, the authors' interpolation
+    python benchmarks/reference_side_by_side.py ours --object cube -g g.npy -o ours_cube.json
+    # 4. the table
+    python benchmarks/reference_side_by_side.py compare ref_*.json ours_*.json
+    # arm tracking: the reference's joints and endpoint at every control step, then ours against them
+    PYBULLET_PYTHON benchmarks/reference_side_by_side.py track --grab GRAB -g g.npy --index 0 3 -o track.json
+    python benchmarks/reference_side_by_side.py track-compare track.json -g g.npy
+
+Reference episodes follow their evaluation (``applynoveltygrasping.py``: 200 control steps of 10
+Bullet steps, their quadratic keypoint controller started from the joint state, the gripper closed
+from the gripper gene's step on): touched = a contact of the object with one of their contact links
+at any step; self-collision = a robot-robot contact outside their exclusion list, which ends the
+episode; grasped = their success test (no object-table, object-floor or robot-table contact, a
+contact link touching without penetration deeper than 5 mm at the last step; the first touch after
+closing within 1 s; the object on the table when closing), then 1 s with the arm held and the
+gripper closed, after which the same test must hold.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import time
+import types
+
+import numpy as np
+
+
+def _stand_ins():
+    """Modules their package imports for learning code that no episode here runs."""
+    def stub(name, **attrs):
+        m = types.ModuleType(name)
+        m.__dict__.update(attrs)
+        sys.modules[name] = m
+        return m
+
+    class _Space:
+        def __init__(self, *a, **k):
+            self.shape = a[0].shape if a and hasattr(a[0], "shape") else k.get("shape")
+
+    spaces = stub("gym.spaces", Box=_Space, Dict=_Space)
+    stub("gym", Env=object, GoalEnv=object, spaces=spaces)
+    stub("sklearn")
+    stub("sklearn.cluster", KMeans=object)
+    for name in ("stable_baselines3", "stable_baselines3.common"):
+        stub(name)
+    stub("stable_baselines3.common.torch_layers", create_mlp=None)
+    stub("stable_baselines3.common.policies", BaseModel=object)
+    stub("stable_baselines3.common.preprocessing", get_action_dim=None)
+    stub("stable_baselines3.common.distributions", **{n: object for n in (
+        "DiagGaussianDistribution", "SquashedDiagGaussianDistribution", "CategoricalDistribution",
+        "MultiCategoricalDistribution", "BernoulliDistribution", "StateDependentNoiseDistribution")})
+
+
+def _reference_env(grab: str, obj: str):
+    envs = os.path.join(grab, "gym-grabbing", "gym_grabbing", "envs")
+    if not os.path.isdir(envs):
+        raise SystemExit(f"no gym-grabbing/gym_grabbing/envs under {grab}")
+    _stand_ins()
+    for name, path in (("gym_grabbing", os.path.dirname(envs)), ("gym_grabbing.envs", envs)):
+        m = types.ModuleType(name)
+        m.__path__ = [path]  # the packages' __init__ would import every robot (qibullet for Pepper)
+        sys.modules[name] = m
+    from gym_grabbing.envs.baxter_grasping import BaxterGrasping
+    from gym_grabbing.envs.utils import InterpolateKeyPointsGrip
+    return BaxterGrasping(obj=obj, fixed_arm=False, steps_to_roll=10), InterpolateKeyPointsGrip
+
+
+def _link(env, i):
+    return "base" if i < 0 else env.p.getJointInfo(env.robot_id, i)[12].decode()
+
+
+def _reference_episode(env, controller_cls, genome, n_iter=200, steps_per_action=10):
+    controller = controller_cls(genome, n_iter=n_iter, genes_per_keypoint=7, nb_keypoints=3,
+                                initial=env.get_joint_state(position=True))
+    touched, closed, closing, close_touch, table_at_close, touch_step = False, False, None, np.inf, False, -1
+    for i in range(n_iter):
+        _, r, _, inf = env.step(controller.get_action(i))
+        if i >= controller.grip_time and not closed:
+            closed, closing, table_at_close = True, i, len(inf["contact object table"]) > 0
+        if inf["touch"]:
+            if not touched:
+                touch_step = i
+            touched = True
+            if closing:  # as theirs: a truth test, so closing at step 0 never counts a touch
+                close_touch, closing = i - closing, None
+        if inf["autocollision"]:
+            pairs = sorted({tuple(sorted((_link(env, c[3]), _link(env, c[4])))) for c in inf["contact robot robot"]
+                            if set(c[3:5]) not in env.allowed_collision_pair})
+            return dict(touched=touched, grasped=False, self_collision=True, stop_step=i, touch_step=touch_step,
+                        pairs=[list(p) for p in pairs])
+    grasp = bool(r) and close_touch < 240 / steps_per_action and table_at_close
+    if grasp:
+        hold = np.hstack((env.get_joint_state(position=True, normalized=True), -1))
+        for _ in range(int(240 / steps_per_action)):
+            _, r, _, inf = env.step(hold)
+        grasp = bool(r)
+    return dict(touched=touched, grasped=grasp, self_collision=False, stop_step=-1, touch_step=touch_step)
+
+
+def cmd_genomes(a):
+    rng = np.random.default_rng(a.seed)
+    if a.near:  # neighbours of a known grasp: the pipelines' grasp physics, not only their arms
+        fx = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "fixtures", "grasps.json")
+        good = np.array(json.load(open(fx))[f"baxter/{a.near}"]["good"])
+        g = np.clip(good + rng.normal(0, a.sigma, (a.n, 22)), -1, 1)
+        g[0] = good
+        g = np.round(g, 3)
+    else:
+        g = np.round(rng.uniform(-1, 1, (a.n, 22)), 3)
+    np.save(a.output, g)
+    print(f"wrote {a.output}: {g.shape}")
+
+
+def cmd_reference(a):
+    if a.mesh_stand_in:
+        base = os.path.join(a.grab, "gym-grabbing", "gym_grabbing", "envs")
+        for rel in ("robots/baxter_description/meshes/torso/base_link.DAE", "robots/baxter_description/meshes/base/PEDESTAL.DAE",
+                    "robots/baxter_description/meshes/electric_gripper/electric_gripper_w_fingers.DAE",
+                    "objects/dualshock/dualshock_4.obj"):
+            p = os.path.join(base, rel)
+            if not os.path.exists(p) and os.path.splitext(p)[1].lower() == os.path.splitext(a.mesh_stand_in)[1].lower():
+                import shutil
+                shutil.copyfile(a.mesh_stand_in, p)
+    obj = {"gamepad": "dualshock"}.get(a.object, a.object)
+    env, ctrl = _reference_env(a.grab, obj)
+    genomes = np.load(a.genomes)
+    rows, t0 = [], time.time()
+    for k, g in enumerate(genomes):
+        env.reset(load="state")
+        rows.append(_reference_episode(env, ctrl, g))
+        if (k + 1) % 50 == 0:
+            print(f"{k + 1}/{len(genomes)} episodes, {(k + 1) / (time.time() - t0):.2f} a second", flush=True)
+    _write(a.output, "reference (pybullet, grab-babling yakumo)", a.object, rows, time.time() - t0)
+
+
+def cmd_ours(a):
+    from nsmbs_jax.evaluate import make_evaluator
+    genomes = np.load(a.genomes)
+    t0 = time.time()
+    out = make_evaluator("baxter", a.object, "native", threads=a.threads, interpolation="quadratic-spline")(genomes)
+    # touched: any touch in T, also in an episode marked invalid (ours simulates on after a self-contact)
+    rows = [dict(touched=bool(tt >= 0), grasped=bool(s), self_collision=not bool(v), stop_step=-1, touch_step=int(tt))
+            for s, v, tt in zip(np.asarray(out.success), np.asarray(out.valid), np.asarray(out.t_touch))]
+    _write(a.output, "nsmbs_jax (native, quadratic-spline)", a.object, rows, time.time() - t0)
+
+
+def _write(path, who, obj, rows, seconds):
+    summary = {k: float(np.mean([r[k] for r in rows])) for k in ("touched", "grasped", "self_collision")}
+    with open(path, "w") as fh:
+        json.dump(dict(pipeline=who, object=obj, n=len(rows), seconds=seconds, share=summary, episodes=rows), fh)
+    print(f"wrote {path}: " + ", ".join(f"{k} {100 * v:.2f} %" for k, v in summary.items()))
+
+
+def cmd_track(a):
+    env, ctrl = _reference_env(a.grab, "cube")
+    genomes, out = np.load(a.genomes), {}
+    for k in a.index:
+        env.reset(load="state")
+        c = ctrl(genomes[k], n_iter=200, genes_per_keypoint=7, nb_keypoints=3, initial=env.get_joint_state(position=True))
+        rows = []
+        for i in range(200):
+            _, _, _, inf = env.step(c.get_action(i))
+            rows.append(list(inf["end effector position"]) + list(inf["joint positions"][:7]) + [bool(inf["autocollision"])])
+        out[str(k)] = rows
+    with open(a.output, "w") as fh:
+        json.dump(dict(root=[0.0, -0.8, -0.07483], episodes=out), fh)
+    print(f"wrote {a.output}: {len(out)} episodes")
+
+
+def cmd_track_compare(a):
+    """Our Baxter's endpoint (``left_gripper``) and arm joints against the reference's at each of its 200
+    control steps, same genome, the authors' interpolation (the reference's world turned into ours:
+    its Baxter faces its +y, its root 0.925 m above the floor)."""
+    import mujoco
+    from nsmbs_jax.evaluate import make_evaluator
+    ref = json.load(open(a.track))
+    ev = make_evaluator("baxter", "cube", "native", threads=1, interpolation="quadratic-spline")
+    sc, genomes = ev.scene, np.load(a.genomes)
+    m, body = sc.model, sc.model.body("left_gripper").id
+    root = np.array(ref["root"])
+    print("| genome | reference self-collides | endpoint distance, mean / max (mm) | joint difference, mean / max (rad) |")
+    print("|---|---|---|---|")
+    for k, rows in ref["episodes"].items():
+        rows = np.array(rows, dtype=float)
+        ctrl = np.asarray(ev.controls(genomes[int(k)][None])[0][0])
+        d = mujoco.MjData(m)
+        sc.reset(d)
+        pos, q = [], []
+        for t in range(sc.n_steps):
+            d.ctrl[:] = ctrl[t]
+            mujoco.mj_step(m, d)
+            pos.append(d.xpos[body].copy())
+            q.append(d.qpos[sc.arm_qpos_adr].copy())
+        at = np.minimum(((np.arange(200) + 1) * sc.n_steps) // 200, sc.n_steps) - 1  # the end of each control step
+        rel = rows[:, :3] - root
+        theirs = np.stack([rel[:, 1], -rel[:, 0], rel[:, 2] + sc.robot.base_pos[2]], 1)
+        e = 1000 * np.linalg.norm(np.array(pos)[at] - theirs, axis=1)
+        dq = np.abs(np.array(q)[at] - rows[:, 3:10]).max(1)
+        print(f"| {k} | {'yes' if rows[:, 10].any() else 'no'} | {e.mean():.1f} / {e.max():.1f} | {dq.mean():.3f} / {dq.max():.3f} |")
+
+
+def cmd_compare(a):
+    """Per object and pipeline: the share that self-collides (the reference stops there; ours simulates
+    on and marks the episode invalid), and among the rest the shares that touch and grasp, each with its
+    binomial standard error (at least that of half an episode); then, per object, how often the two
+    pipelines agree genome by genome."""
+    res = [json.load(open(p)) for p in a.files]
+    pct = lambda k, n: f"{100 * k / n:.2f} % ± {100 * np.sqrt(max(k * (n - k), 0.25 * n) / n ** 3):.2f}" if n else "-"
+    print("| object | pipeline | episodes | self-collision | touched (of the rest) | grasped (of the rest) |")
+    print("|---|---|---|---|---|---|")
+    for r in sorted(res, key=lambda r: (r["object"], r["pipeline"])):
+        e = r["episodes"]
+        sc = sum(x["self_collision"] for x in e)
+        rest = [x for x in e if not x["self_collision"]]
+        print(f"| {r['object']} | {r['pipeline']} | {len(e)} | {pct(sc, len(e))} | "
+              f"{pct(sum(x['touched'] for x in rest), len(rest))} | {pct(sum(x['grasped'] for x in rest), len(rest))} |")
+    by = {}
+    for r in res:
+        by.setdefault(r["object"], {})["ref" if r["pipeline"].startswith("reference") else "ours"] = r["episodes"]
+    print("\n| object | self-collision in both / reference only / ours only | touched in both / reference only / ours only |")
+    print("|---|---|---|")
+    for o, d in sorted(by.items()):
+        if len(d) < 2 or len(d["ref"]) != len(d["ours"]):
+            continue
+        f = lambda k: "{} / {} / {}".format(*(sum(bool(x[k]) == u and bool(y[k]) == v for x, y in zip(d["ref"], d["ours"]))
+                                                for u, v in ((True, True), (True, False), (False, True))))
+        print(f"| {o} | {f('self_collision')} | {f('touched')} |")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    s = sub.add_parser("genomes")
+    s.add_argument("--n", type=int, default=400)
+    s.add_argument("--seed", type=int, default=0)
+    s.add_argument("--near", choices=["cube", "sphere", "mug", "pin", "gamepad"],
+                   help="around this object's known Baxter grasp (tests/fixtures/grasps.json) instead of uniform")
+    s.add_argument("--sigma", type=float, default=0.05, help="with --near: the neighbours' Gaussian spread")
+    s.add_argument("-o", "--output", required=True)
+    s.set_defaults(func=cmd_genomes)
+    s = sub.add_parser("reference")
+    s.add_argument("--grab", required=True, help="checkout of aamorel/grab-babling (branch yakumo)")
+    s.add_argument("--object", required=True, choices=["cube", "sphere", "mug", "pin", "gamepad"])
+    s.add_argument("-g", "--genomes", required=True)
+    s.add_argument("-o", "--output", required=True)
+    s.add_argument("--mesh-stand-in", help="a mesh file put where a visual mesh of theirs is missing")
+    s.set_defaults(func=cmd_reference)
+    s = sub.add_parser("ours")
+    s.add_argument("--object", required=True, choices=["cube", "sphere", "mug", "pin", "gamepad"])
+    s.add_argument("-g", "--genomes", required=True)
+    s.add_argument("-o", "--output", required=True)
+    s.add_argument("--threads", type=int, default=None)
+    s.set_defaults(func=cmd_ours)
+    s = sub.add_parser("track")
+    s.add_argument("--grab", required=True)
+    s.add_argument("-g", "--genomes", required=True)
+    s.add_argument("--index", type=int, nargs="+", required=True)
+    s.add_argument("-o", "--output", required=True)
+    s.set_defaults(func=cmd_track)
+    s = sub.add_parser("track-compare")
+    s.add_argument("track")
+    s.add_argument("-g", "--genomes", required=True)
+    s.set_defaults(func=cmd_track_compare)
+    s = sub.add_parser("compare")
+    s.add_argument("files", nargs="+")
+    s.set_defaults(func=cmd_compare)
+    a = ap.parse_args()
+    a.func(a)
+
+
+if __name__ == "__main__":
+    main()
