@@ -62,15 +62,17 @@ def test_box_box_collider_from_the_environment(monkeypatch):
 
 
 def test_contact_overflow_makes_the_episode_unstable():
-    """With one contact slot per world the cube's four table contacts overflow MuJoCo Warp's pool at
-    the first step: the episode must come back not finite (so invalid), never silently wrong."""
+    """With one contact slot per world the cube's four table contacts overflow MuJoCo Warp's pool as
+    soon as the cube rests on the table (it starts exactly on the table top and sinks 0.25 mm into
+    contact in its first step): the episode
+    must come back not finite from then on (so invalid), never silently wrong."""
     ev = evaluator("kuka_iiwa14", "cube", "native")
     ctrl, _ = ev._controls(jnp.asarray(fixture_genomes("kuka_iiwa14/cube")))
     ctrl = ctrl[:, :20]
     ok = jax.jit(warp_backend.make_batch_rollout(ev.scene, 2))(ctrl)
-    assert np.asarray(ok.finite).all() and np.asarray(ok.obj_table).all()
+    assert np.asarray(ok.finite).all() and np.asarray(ok.obj_table)[:, 1:].all()
     starved = jax.jit(warp_backend.make_batch_rollout(ev.scene, 2, contacts=1))(ctrl)
-    assert not np.asarray(starved.finite).any()
+    assert not np.asarray(starved.finite)[:, 1:].any()
 
 
 def test_step_io_copies_change_no_result(monkeypatch):
@@ -88,7 +90,7 @@ def test_step_io_copies_change_no_result(monkeypatch):
     copied = jax.jit(build(ev.scene, 2))(ctrl)
     monkeypatch.setenv("NSMBS_WARP_STEP_IO", "none")
     sliced = jax.jit(build(ev.scene, 2))(ctrl)
-    assert np.asarray(copied.touch).any() or np.asarray(copied.obj_table).all()  # a real episode, not zeros
+    assert np.asarray(copied.touch).any() or np.asarray(copied.obj_table)[:, 1:].all()  # a real episode, not zeros
     monkeypatch.delenv("NSMBS_WARP_STEP_IO")
     monkeypatch.setenv("NSMBS_WARP_UNROLL", "4")  # 30 steps: 7 iterations of 4 and a remainder of 2
     unrolled = jax.jit(build(ev.scene, 2))(ctrl)
@@ -199,7 +201,7 @@ def test_episode_rollout_gives_the_step_records(monkeypatch):
         np.testing.assert_array_equal(np.asarray(y), np.asarray(x), err_msg=k)
         np.testing.assert_array_equal(np.asarray(z), np.asarray(x), err_msg=k)
     starved = jax.jit(warp_backend.make_batch_rollout.__wrapped__(ev.scene, 2, contacts=1))(ctrl[:, :5])
-    assert not np.asarray(starved.finite).any()
+    assert not np.asarray(starved.finite)[:, 1:].any()
     with pytest.raises(ValueError, match="runs 2 worlds"):
         f(jnp.concatenate([ctrl, ctrl]))
     monkeypatch.setenv("NSMBS_WARP_ROLLOUT", "scan")
