@@ -6,7 +6,7 @@
 # wheel (149 MB) is over one call's 64 MiB: it travels as an xz'd tar of its package (without its
 # CPU compiler, tests and examples) cut in two, .wpa/part00 with the wheels in a first call (kept in
 # /tmp/wp) and .wpb/part01 in the next call on the same warm machine. How to make them:
-# benchmarks/RESULTS.md, GPU section.
+# benchmarks/RESULTS.md, "Running the GPU rows".
 #
 # MODE  mjx   MJX-JAX: physics at $BATCHES for each pair in $SOLVERS, then the 10-seed search
 #       warp  MuJoCo Warp: the 10-seed search for each pair in $WSOLVERS (first: it compiles the
@@ -17,8 +17,6 @@
 #             the most CUDA graphs one FFI call cached (32, the cache's limit, means it kept recapturing);
 #             then the default mode with raw MuJoCo Warp interleaved, then the fastest mode at
 #             $WBEST_BATCHES with raw alongside
-#       wcause why the rollout recaptured when called on its own (benchmarks/warp_graph_probe.py): ways of
-#             calling it, XLA flags and step I/O variants (NSMBS_WARP_STEP_IO), then physics and search
 #       split  where a generation's time goes (benchmarks/search_split.py): 10 seeds, every part, with a
 #             Perfetto trace of one generation in $OUT/trace
 #       cli   `nsmbs run --backend warp` end to end, once per seed count in $CLI_SEEDS with the matching
@@ -50,7 +48,7 @@
 #             for $LGENS generations per pair, one process each, timing lines in $OUT/late.jsonl
 #       gsteps the episode rollout's steps a graph (NSMBS_WARP_GRAPH_STEPS in $GSTEPS): the 500 episodes alone
 #       streams the episode rollout's worlds in NSMBS_WARP_STREAMS parts, a CUDA stream each (k in $WSTREAMS;
-#             session 41, H200: every k > 1 slower):
+#             on an H200 every k > 1 was slower):
 #             the 500 episodes alone and the 10-seed generation, one process each; then physics at
 #             $WBATCHES with raw MuJoCo Warp in as many parts, for each k in $WSPHYS
 #       boxbox MuJoCo Warp's box-box collider (NSMBS_WARP_BOX_BOX in $BOXBOX, default gjk primitive): the
@@ -132,45 +130,6 @@ print(max(r)[1] if r else 'default')")
     timeout ${WBEST_TIMEOUT:-200} $B --backends warp --batches ${WBEST_BATCHES:-4096 16384} --solver 20 10 $S \
       --json "$OUT/warp_best_$best.json" 2>&1 | quiet 4
     unset NSMBS_WARP_GRAPH
-    ;;
-  wcause)
-    export NSMBS_WARP_ROLLOUT=step  # a diagnostic of the step scan (MJX's per-step FFI calls)
-    # why the rollout recaptured when called on its own (found in session 10: XLA's dynamic-slice fusion
-    # fed the FFI call slices of the stacked controls/outputs at a new address every step): one process
-    # per way of calling it (warp_graph_probe.py variants) and per XLA flag in $WXLA, all with the old
-    # step I/O (NSMBS_WARP_STEP_IO=none), then one per NSMBS_WARP_STEP_IO in $WIO; then, if some step I/O
-    # replays, whole episodes at $WBEST_BATCHES with raw alongside and the 10-seed search with it;
-    # else the 10-seed and 100-seed searches
-    P="python3 benchmarks/warp_graph_probe.py --batch ${WBATCHES:-512} --steps ${STEPS:-200} --repeats ${REPEATS:-2}"
-    J="$OUT/warp_cause.jsonl"
-    for v in ${WVARIANTS:-plain map1 loop2}; do
-      NSMBS_WARP_STEP_IO=none timeout ${WGRAPH_TIMEOUT:-90} $P --variant $v 2>&1 | grep '^{' | tee -a "$J"
-    done
-    for x in ${WXLA:---xla_gpu_enable_dynamic_slice_fusion=false}; do
-      NSMBS_WARP_STEP_IO=none XLA_FLAGS=$x timeout ${WGRAPH_TIMEOUT:-90} $P --variant plain 2>&1 | grep '^{\|rror' | tee -a "$J"
-    done
-    for io in ${WIO:-in out inout}; do
-      NSMBS_WARP_STEP_IO=$io timeout ${WGRAPH_TIMEOUT:-90} $P --variant plain 2>&1 | grep '^{\|rror' | sed "s/^{/{\"step_io\": \"$io\", /" | tee -a "$J"
-    done
-    io=$(python3 -c "
-import json
-r = [json.loads(l) for l in open('$J') if l.startswith('{\"step_io')]
-r = [x for x in r if x['warp_graphs_max'] is not None and x['warp_graphs_max'] < 32]
-print(min(r, key=lambda x: x['ms_per_step'])['step_io'] if r else '')" 2>/dev/null)
-    echo "step io that replays: ${io:-none}" | tee -a "$OUT/bench.log"
-    if [ -n "$io" ]; then
-      export NSMBS_WARP_STEP_IO=$io
-      timeout ${WBEST_TIMEOUT:-150} $B --backends warp --batches ${WBEST_BATCHES:-4096 16384} --solver 20 10 \
-        --json "$OUT/warp_physics_io_$io.json" 2>&1 | quiet 4
-      timeout ${WSEARCH_TIMEOUT:-150} $B --backends warp --batches --search 10 --search-seeds 10 --solver 20 10 \
-        --json "$OUT/warp_search_io_$io.json" 2>&1 | quiet 3
-      unset NSMBS_WARP_STEP_IO
-    else
-      timeout ${WSEARCH_TIMEOUT:-150} $B --backends warp --batches --search 10 --search-seeds 10 --solver 20 10 \
-        --json "$OUT/warp_search_default.json" 2>&1 | quiet 3
-      timeout ${WSEARCH100_TIMEOUT:-150} $B --backends warp --batches --search 3 --search-seeds 100 --solver 20 10 \
-        --json "$OUT/warp_search_100.json" 2>&1 | quiet 3
-    fi
     ;;
   split)
     SP="python3 benchmarks/search_split.py --backend warp"
@@ -365,7 +324,7 @@ PY
     keep_kernels
     ;;
   boxbox)
-    # MuJoCo Warp's box-box collider (NSMBS_WARP_BOX_BOX: primitive, the default since session 42, is
+    # MuJoCo Warp's box-box collider (NSMBS_WARP_BOX_BOX: primitive, the default, is
     # MuJoCo's box-box routine as in C; gjk is MuJoCo Warp's own default), each value of $BOXBOX in that
     # order (default gjk primitive): the 10-seed rollout and generation from the initial population,
     # one process each; the sweep's generation-1000 folder resumed for $LGENS generations (late, 20/10);
@@ -381,6 +340,6 @@ PY
   setup)
     ;;
   *)
-    echo "unknown mode $1 (mjx, warp, wphys, wgraph, wcause, split, cli, chunks, stages, unroll, cputhreads, mjxbudget, repeat, episode, detcost, sweep, late, gsteps, streams, boxbox, setup)"; exit 2
+    echo "unknown mode $1 (mjx, warp, wphys, wgraph, split, cli, chunks, stages, unroll, cputhreads, mjxbudget, repeat, episode, detcost, sweep, late, gsteps, streams, boxbox, setup)"; exit 2
     ;;
 esac

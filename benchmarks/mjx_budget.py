@@ -1,7 +1,6 @@
 """What MJX's contact budget buys: the ``mjx`` backend's rollout (``rollout.mjx_backend.make_rollout``)
 with the robot's ``contact_budget`` against the same rollout with a budget above every contact slot
-(MJX's JAX implementation then keeps a slot for every point of every candidate pair, as before
-session 22), in alternating rounds of one process, at each batch size.
+(MJX's JAX implementation then keeps a slot for every point of every candidate pair), in alternating rounds of one process, at each batch size.
 
 Each row: contact slots and constraint rows a world, median ms a step of the batch, physics steps/s,
 and the speed-up of the budget over no budget (median of per-round ratios). ``--solver IT LS``

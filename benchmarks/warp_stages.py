@@ -211,7 +211,7 @@ def main():
                 continue
             gr = world.graph(world.step)
             # against a fresh unchanged world settled alike: the first one's state has moved on by every
-            # replay timed so far, and a later point of the episode costs more (session 42: six variants
+            # replay timed so far, and a later point of the episode costs more (on an H200, six variants
             # that change nothing a step runs all read about 1.18x faster than that world)
             same = World(ev.scene, ctrl, settle=a.settle)
             ref_graph = same.graph(same.step)

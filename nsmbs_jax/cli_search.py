@@ -135,10 +135,24 @@ def _cmd_replay(args):
     print(f"wrote {out}")
 
 
+def _cmd_robustness(args):
+    import dataclasses
+
+    from .robustness import FIELD_HELP, PRESETS, robustness
+    changes = {k: getattr(args, k) for k in FIELD_HELP if getattr(args, k) is not None}
+    p = dataclasses.replace(PRESETS[args.preset], **changes)
+    r = robustness(args.dir, trials=args.trials, seed=args.seed, sample=args.sample, perturbation=p,
+                   preset=args.preset, threads=args.threads)
+    styles = ", ".join(f"{k} {v:.2f}" for k, v in r["by_style"].items())
+    print(f"{r['robot']}/{r['object']}: {r['entries']} entries x {r['trials']} trials, mean robustness {r['mean']:.3f}, "
+          f"{100 * r['share_at_least_0_8']:.1f} % at 0.8 or more" + (f" (by style: {styles})" if styles else "")
+          + f"; {r['seconds']:.1f} s, {r['episodes_per_s']:.0f} episodes/s -> {args.dir}/robustness.npz")
+
+
 def _cmd_export(args):
     from .report.replay import export
 
-    shapes = export(args.dir, args.output, stride=args.stride)
+    shapes = export(args.dir, args.output, stride=args.stride, min_robustness=args.min_robustness)
     print(f"wrote {args.output}: " + ", ".join(f"{k}{list(v)}" for k, v in shapes.items()))
 
 
@@ -169,7 +183,23 @@ def add_commands(sub):
     s.add_argument("dir")
     s.add_argument("-o", "--output", required=True)
     s.add_argument("--stride", type=int, default=10, help="keep every stride-th step")
+    s.add_argument("--min-robustness", type=float, default=None, metavar="R",
+                   help="keep only entries whose robustness (nsmbs robustness) is at least R, in [0, 1]")
     s.set_defaults(func=_cmd_export)
+
+    from .robustness import FIELD_HELP, PRESETS
+    s = sub.add_parser("robustness", help="re-run every repertoire entry under perturbed starts and physics; "
+                                          "a score per entry (robustness.npz)")
+    s.add_argument("dir", help="a run directory with a repertoire")
+    s.add_argument("--trials", type=int, default=32, help="perturbed re-runs per entry (default 32)")
+    s.add_argument("--seed", type=int, default=0, help="seed of the perturbations and of --sample (default 0)")
+    s.add_argument("--sample", type=int, default=None, metavar="N", help="score N entries drawn at random (default: all)")
+    s.add_argument("--preset", choices=sorted(PRESETS), default="reference",
+                   help="set of ranges: reference (the authors', default), wide (adds mass, force caps, joint offsets), none")
+    for name, text in FIELD_HELP.items():
+        s.add_argument("--" + name.replace("_", "-"), type=float, default=None, dest=name, help=text + " (overrides the preset)")
+    s.add_argument("--threads", type=int, default=None, help="native threads (default: the run's, else all cores)")
+    s.set_defaults(func=_cmd_robustness)
 
     sub.add_parser("bench", help="throughput benchmark (nsmbs bench --help; results in benchmarks/RESULTS.md)", add_help=False)
 

@@ -41,7 +41,7 @@ CPU_CHUNK = 64
 #: the more worlds it steps at once (warp, H100: 3.5 M steps/s at 4,096, 6.9 M at 16,384), and chunks
 #: run one after another, so a batch cut in two costs twice the latency: 100 seeds' 5,000 children took
 #: 2.40 s a generation as one chunk, 4.37 s as two of 4,096 and 3.89 s as two of 2,500 (H100,
-#: benchmarks/search_split.py, RESULTS.md session 11); one chunk held 3.1 GB of the card's memory
+#: benchmarks/search_split.py); one chunk held 3.1 GB of the card's memory
 ACCELERATOR_CHUNK = 16384
 
 
@@ -164,13 +164,22 @@ class Evaluator:
         rec, _, tg = self.trajectories(genomes)
         return rec, tg
 
+    def native_outcome(self, ctrl, tg, init=None, setup=None) -> Outcome:
+        """Native only: the outcome of episodes given by their controls ``ctrl [B, N, nu]`` and grasp steps
+        ``tg [B]`` (:meth:`controls`), each from its own initial state ``init [B, nstate]`` and on a
+        model that ``setup`` changes first where given (:meth:`rollout.native.NativeEvaluator.run`):
+        the path of :meth:`__call__`, so with neither the same bits."""
+        if self.backend != "native":
+            raise RuntimeError("Evaluator.native_outcome runs on the native backend")
+        ctrl = np.asarray(ctrl)
+        B, c = ctrl.shape[0], self.chunk
+        rec = self._native.run(ctrl, out=self._record_rows(B + (-B) % c, ctrl.shape[1]), init=init, setup=setup)
+        return self._in_chunks(self._outcome, rec, np.asarray(tg), rows=B)
+
     def __call__(self, genomes) -> Outcome:
         g = self.check(genomes)
         if self.backend == "native":
-            ctrl, tg = self.controls(g)
-            B, c = g.shape[0], self.chunk
-            rec = self._native.run(np.asarray(ctrl), out=self._record_rows(B + (-B) % c, ctrl.shape[1]))
-            out = self._in_chunks(self._outcome, rec, np.asarray(tg), rows=B)
+            out = self.native_outcome(*self.controls(g))
         else:
             out = self._jit_pure(jnp.asarray(g, jnp.float32))
         # Synchronous on both paths (the outcome is jitted, so jax would return before it is computed):

@@ -45,6 +45,7 @@ def test_fixture_native_same_without_sleep(key):
         np.testing.assert_allclose(b_on[1], b_off[1], atol=0.005)
 
 
+@pytest.mark.slow
 @pytest.mark.timeout(600)
 @pytest.mark.parametrize("key", FIX)
 def test_fixture_mjx_agrees_with_native(key):
@@ -78,6 +79,7 @@ def test_every_pair_has_a_fixture_or_is_declared_ungraspable(key):
     assert (key in FIXTURES) != declared, f"{key}: fixture {key in FIXTURES}, declared ungraspable {declared}"
 
 
+@pytest.mark.slow
 @pytest.mark.timeout(900)
 @pytest.mark.parametrize("robot,obj", list(itertools.product(ROBOTS, OBJECTS)))
 def test_mjx_scene_stays_finite_and_at_rest(robot, obj):
@@ -110,6 +112,7 @@ def test_native_deterministic_across_threads_and_batch():
         np.testing.assert_array_equal(np.asarray(x)[:1], np.asarray(y))
 
 
+@pytest.mark.slow
 @pytest.mark.timeout(600)
 def test_mjx_deterministic_across_batch_size():
     """A batch of 5 in chunks of 2 (the last one padded) gives each genome the bits of a batch of 2."""

@@ -12,6 +12,7 @@ from hypothesis import strategies as st
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
+@pytest.mark.slow
 @pytest.mark.timeout(1200)
 @pytest.mark.parametrize("script,n", [("multi_robot.py", 3), ("comparison.py", 7), ("objects.py", 5)])
 def test_quick_experiment(script, n, tmp_path):
@@ -24,6 +25,7 @@ def test_quick_experiment(script, n, tmp_path):
     assert (out / "report" / "table.md").exists() and (out / "report" / "figures" / "coverage.png").exists()
 
 
+@pytest.mark.slow
 def test_benchmark_runs_tiny(tmp_path):
     from nsmbs_jax.bench import main
     js = tmp_path / "b.json"
@@ -136,6 +138,7 @@ def test_solver_fidelity_neighbours(tmp_path):
         main(["--variant", "6/6", "--fixtures", "kuka_iiwa14/teapot"])
 
 
+@pytest.mark.slow
 @pytest.mark.timeout(600)
 def test_mjx_budget_runs_tiny(tmp_path):
     """The MJX contact-budget benchmark at a tiny size: both variants timed at the solver caps asked for,
@@ -195,7 +198,7 @@ def test_replay_and_export_use_the_runs_physics_options():
     """A run made with other solver caps or sleeping is replayed and exported with them; a config.json
     from before the caps were stored gets the reference 20/10, and one from before ``sleep`` was
     stored runs without sleeping, as that run did."""
-    from nsmbs_jax.report.replay import _scene_options
+    from nsmbs_jax.report.replay import scene_options as _scene_options
     from nsmbs_jax.scenes import SceneOptions
     assert _scene_options({"iterations": 6, "ls_iterations": 6, "sleep": True}) == SceneOptions(iterations=6, ls_iterations=6)
     assert _scene_options({"sleep": False}) == SceneOptions(sleep=False)
@@ -234,6 +237,7 @@ def test_contacts_over_run_tiny(tmp_path):
     assert touch.mean() > 0.1 and not touch[0] and (ncon[touch > 0] > 0).all() and (nefc >= ncon).all()
 
 
+@pytest.mark.slow
 def test_contacts_over_run_warp_engine():
     """``--engine warp`` counts with the warp backend's own MuJoCo Warp data on Warp's CPU device: on the
     Kuka + cube fixtures it sees the C replay's contacts (the good grasp touches the cube from the same
@@ -261,6 +265,7 @@ def test_contacts_over_run_warp_engine():
     assert not touch[1].any()
 
 
+@pytest.mark.slow
 def test_warp_parity_tiny(tmp_path):
     """The warp/native parity benchmark on the Kuka + cube fixtures alone (Warp's CPU device): the good
     grasp and the near miss keep native's outcomes with the object within 5 mm, its row names the

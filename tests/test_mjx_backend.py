@@ -14,6 +14,8 @@ from helpers import evaluator, fixture_genomes
 from nsmbs_jax.rollout import mjx_backend
 from nsmbs_jax.scenes import awake
 
+pytestmark = pytest.mark.slow  # MJX / MuJoCo Warp compiles on the CPU: the whole suite, not the fast lane
+
 KEY = "kuka_iiwa14/cube"
 
 

@@ -77,6 +77,7 @@ def test_run_directory_format(reference):
     assert [n for n, _ in tm["chunk_seconds"]] == [1, 1, 1, 1] and sum(t for _, t in tm["chunk_seconds"]) < tm["search_s"]
 
 
+@pytest.mark.slow
 def test_generation_touched_counts_each_seeds_touching_episodes(tmp_path):
     """``generation_touched`` in metrics.jsonl: at generation 0 (the initial population, which is the
     population in checkpoint 0) it equals the touches counted by evaluating that population's genomes
@@ -202,6 +203,7 @@ def test_resume_extends_generations(reference, tmp_path):
     assert s["generations"] == 6 and s["complete"]
 
 
+@pytest.mark.slow
 @pytest.mark.timeout(900)
 def test_mjx_resume_is_exact(tmp_path):
     """Interrupted after generation 1 and resumed, an MJX run ends as the uninterrupted one does. A

@@ -188,6 +188,7 @@ def _run(algo, seeds=20, gens=150, seed0=0, hyper_rows=None, **over):
     return st, succ, first
 
 
+@pytest.mark.slow
 def test_behaviour_shaping_beats_ns_and_random():
     """NSMBS finds the sparse success region in more runs and earlier than NS and random (20 seeds)."""
     res = {a: _run(a) for a in ("nsmbs", "ns", "random")}
@@ -221,6 +222,7 @@ def test_config_errors():
 ROWS = [{"sigma": 0.01, "k": 2}, {"sigma": 0.1, "p_gene": 0.6, "k": 5}, {"p_crossover": 0.9, "k": 4}]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("algo", ["nsmbs", "ns", "map-elites"])
 def test_per_run_rates_in_one_program_equal_separate_programs(algo):
     """sigma, p_gene, p_crossover and k differ between the vmapped runs of one program; each run equals

@@ -19,6 +19,8 @@ pytest.importorskip("warp", reason="the warp backend's tests need warp-lang (in 
 
 from nsmbs_jax.rollout import sensors, warp_backend  # noqa: E402
 
+pytestmark = pytest.mark.slow  # MJX / MuJoCo Warp compiles on the CPU: the whole suite, not the fast lane
+
 
 @pytest.mark.timeout(900)
 @pytest.mark.parametrize("key", ["kuka_iiwa14/cube", "baxter/mug"])
@@ -27,7 +29,7 @@ def test_warp_fixture_agrees_with_native(key):
     grasp (noise 0.01, where outcomes flip most easily), the object's final position within 5 mm on
     the two fixtures, and (mug) the same grasp style. The neighbours hold because box-box pairs go
     through MuJoCo's box-box routine as in C (``scenes.device_model``): with MuJoCo Warp's GJK
-    default, one Kuka + cube and two Baxter + mug neighbours flipped (RESULTS.md, session 42). A fixture
+    default, one Kuka + cube and two Baxter + mug neighbours flipped (``benchmarks/warp_parity.py``). A fixture
     found on the native backend alone (``mjx_agrees`` false) is skipped, with that reason."""
     if not FIXTURES[key].get("mjx_agrees", True):
         pytest.skip(f"{key}: the fixture's grasp was found on the native backend alone (tests/fixtures/make_fixtures.py --native-only)")
@@ -78,7 +80,7 @@ def test_contact_overflow_makes_the_episode_unstable():
 def test_step_io_copies_change_no_result(monkeypatch):
     """The step's control and sensor row pass through a computed buffer (``+ 0.0 * time``) so that, on a
     GPU, MuJoCo Warp's FFI call sees the same addresses every step and MJX replays one CUDA graph
-    instead of capturing one per step (RESULTS.md, session 10). The copies must not change a value, and
+    instead of capturing one per step. The copies must not change a value, and
     neither may unrolling the scan (``NSMBS_WARP_UNROLL``); bad unrolls get the one-line error."""
     from nsmbs_jax.errors import InputError
     ev = evaluator("kuka_iiwa14", "cube", "native")

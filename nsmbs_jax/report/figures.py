@@ -31,13 +31,27 @@ def load_run(d: str) -> dict:
                 run = (m.get("variant", 0), m["seed"])
                 curves[run][m["generation"]] = m["generation_sample_efficiency"]
                 evals[run][m["generation"]] = m["evaluations"]
-                if "generation_touched" in m:  # records from session 41 on
+                if "generation_touched" in m:  # older run folders lack the field
                     touched[run][m["generation"]] = m["generation_touched"]
     # each generation's share of children whose hand touched the object: its touches over its evaluations
     touch_curves = {run: {g: t / (evals[run][g] - evals[run][g - 1]) for g, t in c.items()
                           if g > 0 and g - 1 in evals[run] and evals[run][g] > evals[run][g - 1]}
                     for run, c in touched.items()}
-    return {"dir": d, "summary": summary, "curves": curves, "touch_curves": touch_curves}
+    return {"dir": d, "summary": summary, "curves": curves, "touch_curves": touch_curves, "robustness": _robustness(d)}
+
+
+def _robustness(d: str) -> dict | None:
+    """The scored entries of a run (``nsmbs robustness``): robustness, energy, generation and style of
+    each, or None where the run has no scores."""
+    from .. import robustness as rb
+    r = rb.load(d)
+    if r is None or not len(r["index"]):
+        return None
+    from ..runs.repertoire import load_repertoire
+    rep = load_repertoire(os.path.join(d, "repertoire.npz"))
+    i = r["index"]
+    return {"robustness": r["robustness"], "energy": rep["energy"][i], "generation": rep["generation"][i],
+            "style": rep["style"][i]}
 
 
 def moving_mean(x, w: int) -> np.ndarray:
@@ -171,6 +185,33 @@ def report(dirs, out: str) -> list[str]:
         ax.legend(fontsize=7)
         save(fig, "mug_styles.png")
 
+    scored = {g: [r["robustness"] for r in rs if r["robustness"] is not None] for g, rs in groups.items()}
+    scored = {g: {k: np.concatenate([x[k] for x in v]) for k in v[0]} for g, v in scored.items() if v}
+    if scored:
+        fig, axes = plt.subplots(1, 3, figsize=(max(9.0, 3 + _width(scored)), 3.4))
+        labels = list(scored)
+        axes[0].boxplot([scored[g]["robustness"] for g in labels], tick_labels=labels)
+        axes[0].set_ylabel("robustness (share of trials)")
+        axes[0].set_title("Robustness per entry")
+        for g in labels:
+            axes[1].scatter(scored[g]["energy"], scored[g]["robustness"], s=6, alpha=0.5, label=g.replace("\n", " "))
+            axes[2].scatter(scored[g]["generation"], scored[g]["robustness"], s=6, alpha=0.5)
+        axes[1].set_xlabel("energy (sum of |actuator force|)")
+        axes[1].set_title("against energy")
+        axes[2].set_xlabel("generation found")
+        axes[2].set_title("against generation")
+        axes[1].legend(fontsize=6)
+        for a in axes:
+            a.grid(alpha=0.3)
+            a.set_ylim(-0.05, 1.05)
+        save(fig, "robustness.png")
+        mug_scored = {g: v for g, v in scored.items() if groups[g][0]["summary"]["object"] == "mug"}
+        if mug_scored:
+            from ..outcome import STYLES
+            data = {f"{g}\n{STYLES[k]}": v["robustness"][v["style"] == k] for g, v in mug_scored.items()
+                    for k in range(1, len(STYLES)) if (v["style"] == k).any()}
+            boxplot(data, "Robustness per mug grasp style", "robustness (share of trials)", "robustness_mug_styles.png")
+
     rows = []
     for g, rs in groups.items():
         seeds = [s for r in rs for s in r["summary"]["seeds"]]
@@ -182,6 +223,8 @@ def report(dirs, out: str) -> list[str]:
                      "sample_efficiency_pct": 100 * np.mean([s["sample_efficiency"] for s in seeds]),
                      "successful_run_rate_pct": 100 * np.mean([s["successes"] > 0 for s in seeds]),
                      "first_success_generation": np.mean(fs) if fs else None})
+        if scored:
+            rows[-1]["robustness_mean"] = float(scored[g]["robustness"].mean()) if g in scored else None
     csv_p = os.path.join(out, "table.csv")
     with open(csv_p, "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=list(rows[0]))

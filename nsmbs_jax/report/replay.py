@@ -9,7 +9,8 @@ import numpy as np
 from ..errors import InputError
 
 
-def _run_config(run_dir):
+def run_config(run_dir):
+    """A run directory's stored ``config.json`` (one-line error where there is none)."""
     try:
         with open(os.path.join(run_dir, "config.json")) as fh:
             return json.load(fh)
@@ -17,13 +18,14 @@ def _run_config(run_dir):
         raise InputError(f"{run_dir} is not a run directory (no config.json)") from None
 
 
-def _scene_options(cfg):
+def scene_options(cfg):
     """The run's physics options (solver caps and sleeping, as the run had them)."""
     from ..runs import RunConfig
     return RunConfig.from_stored(cfg).scene_options()
 
 
-def _repertoire(run_dir):
+def run_repertoire(run_dir):
+    """A run directory's repertoire (one-line error where it is empty or missing)."""
     from ..runs.repertoire import load_repertoire
     rep = load_repertoire(os.path.join(run_dir, "repertoire.npz"))
     if rep["genome"].size == 0:
@@ -60,13 +62,13 @@ def replay_frames(robot, obj, genome, fps=25, width=640, height=480, interpolati
 def replay(output, *, run_dir=None, index=None, genome_file=None, robot=None, obj=None, fps=25):
     from .render import save_frames
     if run_dir is not None:
-        cfg = _run_config(run_dir)
-        rep = _repertoire(run_dir)
+        cfg = run_config(run_dir)
+        rep = run_repertoire(run_dir)
         n = rep["genome"].shape[0]
         if index is None or not 0 <= index < n:
             raise InputError(f"--index must be in [0, {n - 1}] for {run_dir}")
         genome, robot, obj, interp = rep["genome"][index], cfg["robot"], cfg["object"], cfg.get("interpolation", "cubic")
-        options = _scene_options(cfg)
+        options = scene_options(cfg)
     else:
         if not (genome_file and robot and obj):
             raise InputError("give a run directory with --index, or --genome G.npy with --robot and --object")
@@ -81,15 +83,32 @@ def replay(output, *, run_dir=None, index=None, genome_file=None, robot=None, ob
     return output
 
 
-def export(run_dir, output, stride=10, chunk=64):
-    """Writes every successful trajectory of a run as one ``.npz`` for learning pipelines (schema: README)."""
+def export(run_dir, output, stride=10, chunk=64, min_robustness=None):
+    """Writes every successful trajectory of a run as one ``.npz`` for learning pipelines (schema:
+    docs/run-directory.md). With a ``robustness.npz`` (``nsmbs robustness``) the dataset carries each
+    entry's ``robustness``; ``min_robustness`` keeps only the scored entries at or above it."""
     from ..evaluate import make_evaluator
+    from .. import robustness as rb
     if stride < 1:
         raise InputError(f"--stride must be >= 1, got {stride}")
-    cfg = _run_config(run_dir)
-    rep = _repertoire(run_dir)
+    if min_robustness is not None and not 0 <= min_robustness <= 1:
+        raise InputError(f"--min-robustness must be within [0, 1], got {min_robustness}")
+    cfg = run_config(run_dir)
+    rep = run_repertoire(run_dir)
+    scores = rb.load(run_dir)
+    if min_robustness is not None and scores is None:
+        raise InputError(f"{run_dir} has no {rb.NPZ}: run nsmbs robustness {run_dir} first")
+    if scores is not None:
+        score = np.full(len(rep["genome"]), np.nan, np.float32)
+        score[scores["index"]] = scores["robustness"]
+        rep["robustness"] = score
+        if min_robustness is not None:
+            keep = np.flatnonzero(score >= min_robustness)  # unscored entries (NaN) are left out
+            if keep.size == 0:
+                raise InputError(f"no entry of {run_dir} has robustness >= {min_robustness}")
+            rep = {k: v[keep] for k, v in rep.items()}
     ev = make_evaluator(cfg["robot"], cfg["object"], "native", threads=cfg.get("threads"), interpolation=cfg.get("interpolation", "cubic"),
-                        options=_scene_options(cfg))
+                        options=scene_options(cfg))
     s = ev.scene
     G = rep["genome"].astype(np.float64)
     tq, pos, quat, obj = [], [], [], []
@@ -105,6 +124,7 @@ def export(run_dir, output, stride=10, chunk=64):
                 ee_quat=np.concatenate(quat), object_pos=np.concatenate(obj),
                 t=(np.arange(0, n_steps, stride) * s.options.timestep).astype(np.float32),
                 seed=rep["seed"], generation=rep["generation"], style=rep["style"], energy=rep["energy"], variant=rep["variant"],
+                **({"robustness": rep["robustness"]} if "robustness" in rep else {}),
                 joint_names=np.array(s.robot.arm_joints), robot=np.array(cfg["robot"]), object=np.array(cfg["object"]))
     tmp = output + ".tmp.npz"
     np.savez_compressed(tmp, **data)

@@ -28,7 +28,7 @@ def mjx_model(scene) -> mujoco.MjModel:
     dimension (32 and 64 there); contacts that are not active exert no force, so while no more than
     that many are active the physics is the same (up to the order of the sums). A step where the
     budget may have dropped an active contact is caught by :func:`budget_full`. The speed it buys:
-    ``benchmarks/mjx_budget.py`` (RESULTS.md, session 22)."""
+    ``benchmarks/mjx_budget.py`` (benchmarks/RESULTS.md)."""
     from ..scenes import device_model
     spec = scene.spec.copy()
     spec.add_numeric(name="max_contact_points", data=[scene.contact_budget])

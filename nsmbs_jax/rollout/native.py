@@ -10,6 +10,7 @@ MuJoCo's broadphase off (``scenes.compose.list_contact_pairs``): the same contac
 """
 from __future__ import annotations
 
+import copy
 import itertools
 import os
 from concurrent.futures import ThreadPoolExecutor
@@ -76,12 +77,13 @@ class NativeEvaluator:
         self._run(ctrl, each, sens)
         return sens
 
-    def _run(self, ctrl, each, sens=None):
+    def _run(self, ctrl, each, sens=None, init=None, setup=None):
         """Runs ``ctrl [B, N, nu]`` in pieces of :attr:`chunk` episodes; ``each(j, sd)`` gets episode j's
         ``sensordata [1, N, nsensordata]`` of the record's model in the worker thread that ran it: a row
         of ``sens [B, N, nsensordata]`` when given, else a row of the worker's own that its next episode
         overwrites, so that :meth:`run` never holds the whole batch's sensor data (0.5 MB an episode on
-        Kuka + mug). The C threads' outputs and these rows are kept between calls (:meth:`_buffer`)."""
+        Kuka + mug). The C threads' outputs and these rows are kept between calls (:meth:`_buffer`).
+        ``init [B, nstate]`` and ``setup``: see :meth:`run`."""
         ctrl = np.ascontiguousarray(ctrl, dtype=np.float64)
         B, N, _ = ctrl.shape
         lean, k = self._lean, self.sim_model.nsensordata
@@ -98,7 +100,8 @@ class NativeEvaluator:
                 if lean:  # the C threads' sensors, then the columns taken from the state
                     row = sens[i + j:i + j + 1] if sens is not None else rows[w:w + 1]
                     row[..., :k] = part[j]
-                    self._columns(c[j:j + 1], state[j:j + 1], self.initial_state, out=row[..., k:])
+                    start = self.initial_state if init is None else init[i + j]
+                    self._columns(c[j:j + 1], state[j:j + 1], start, out=row[..., k:])
                 else:  # the C threads wrote all the record's sensors
                     row = sens[i + j:i + j + 1] if direct else part[j:j + 1]
                 if each is not None:
@@ -106,29 +109,48 @@ class NativeEvaluator:
             out = dict(sensordata=sens[i:i + nb] if direct else part[:nb])
             if lean:
                 out["state"] = state[:nb]
-            self._episodes(c, out, finish if lean or each is not None else None)
+            piece_init = None if init is None else init[i:i + nb]
+            piece_setup = None if setup is None else (lambda j, m, d, i=i: setup(i + j, m, d))
+            self._episodes(c, out, finish if lean or each is not None else None, piece_init, piece_setup)
 
-    def _episodes(self, ctrl, out, then=None):
-        """:func:`run_episodes` of :attr:`sim_model` from :attr:`initial_state`, on this evaluator's
-        ``MjData`` and thread pool."""
+    def _episodes(self, ctrl, out, then=None, init=None, setup=None):
+        """:func:`run_episodes` of :attr:`sim_model` from :attr:`initial_state` (or ``init``), on this
+        evaluator's ``MjData`` and thread pool; with ``setup``, on the worker threads' own copies of
+        :attr:`sim_model`."""
         if self._pool is None and min(self.threads, ctrl.shape[0]) > 1:
             self._pool = ThreadPoolExecutor(self.threads, thread_name_prefix="nsmbs-native")
-        run_episodes(self.sim_model, self._datas, self.initial_state[None], ctrl, out, self._pool, then)
+        models = None
+        if setup is not None:
+            if getattr(self, "_worker_models", None) is None:
+                self._worker_models = [copy.deepcopy(self.sim_model) for _ in self._datas]
+            models = self._worker_models
+        run_episodes(self.sim_model, self._datas, self.initial_state[None] if init is None else init, ctrl, out,
+                     self._pool, then, models=models, setup=setup)
 
-    def run(self, ctrl: np.ndarray, out: Record | None = None) -> Record:
+    def run(self, ctrl: np.ndarray, out: Record | None = None, init: np.ndarray | None = None, setup=None) -> Record:
         """ctrl [B, N, nu] -> :class:`Record` of numpy arrays [B, N, ...]: each episode parsed, one at a time,
         in the worker thread that ran it (on several threads, in parallel); the same bits as :meth:`parse`
         of the whole batch, since every field is computed per episode. ``out``: a Record of arrays with
         at least B rows to write the episodes into (cast to their dtypes; :meth:`new_record`), e.g. kept
-        between calls; by default new arrays."""
+        between calls; by default new arrays.
+
+        ``init [B, nstate]``: each episode's own initial state (``mjSTATE_FULLPHYSICS`` of
+        :attr:`model`; default :attr:`initial_state` for all). ``setup(j, model, data)``: called in the
+        worker thread before episode j with that worker's copy of :attr:`sim_model` (and its
+        ``MjData``), to write episode j's model fields (a robustness trial's frictions, masses, force
+        caps); it must write every field it changes, since the copy keeps the previous episode's values.
+        The actuator-force columns taken from the state use this evaluator's model, so under a changed
+        force cap they, and the energy, are the unchanged model's."""
         B, N, _ = np.shape(ctrl)
         if out is None:
             out = self.new_record(B, N)
+        if init is not None and np.shape(init) != (B, self.initial_state.size):
+            raise ValueError(f"init must have shape [{B}, {self.initial_state.size}], got {list(np.shape(init))}")
 
         def each(j, sd):
             for o, x in zip(out, self.parse(sd)):
                 o[j] = x[0]
-        self._run(ctrl, each)
+        self._run(ctrl, each, init=None if init is None else np.ascontiguousarray(init, np.float64), setup=setup)
         return out
 
     def new_record(self, rows: int, N: int, floats=np.float64) -> Record:
@@ -142,7 +164,7 @@ class NativeEvaluator:
         return sensors.parse(self.scene, self.model, sd)
 
 
-def run_episodes(model, datas, init, ctrl, out, pool=None, then=None):
+def run_episodes(model, datas, init, ctrl, out, pool=None, then=None, models=None, setup=None):
     """Runs the episodes ``ctrl [nb, N, nu]`` of ``model`` from ``init [nb or 1, nstate]`` with a zero
     warm start into the arrays ``out`` (``mujoco.rollout`` outputs [nb, N, ...]), one episode per
     call on a freshly reset ``MjData`` (which trees sleep is not part of the state that
@@ -151,17 +173,22 @@ def run_episodes(model, datas, init, ctrl, out, pool=None, then=None):
     once it has run them all, w the index in ``datas`` of the ``MjData`` that ran it (numpy releases the
     GIL in its loops). Not right after each episode: numpy's passes over an episode's arrays push the
     ``MjData`` out of the core's caches, and the next episode paid for it: the whole evaluation was 2 to
-    4 % faster this way (Kuka + mug and Pepper + cube on one thread, Kuka + cube on two; RESULTS.md,
-    session 21)."""
+    4 % faster this way (Kuka + mug and Pepper + cube on one thread, Kuka + cube on two).
+
+    ``models``: one model a worker (copies of ``model``) that ``setup(j, models[w], datas[w])`` changes
+    before episode j runs on it."""
     (nb, N, _), one = ctrl.shape, init.shape[0] == 1
     warm = np.zeros((1, model.nv))
     todo = itertools.count()
 
     def work(w):
         d, mine = datas[w], []
+        m = model if models is None else models[w]
         while (j := next(todo)) < nb:
-            mujoco.mj_resetData(model, d)
-            mj_rollout.rollout([model], [d], init if one else init[j:j + 1], ctrl[j:j + 1], nstep=N, skip_checks=True,
+            if setup is not None:
+                setup(j, m, d)
+            mujoco.mj_resetData(m, d)
+            mj_rollout.rollout([m], [d], init if one else init[j:j + 1], ctrl[j:j + 1], nstep=N, skip_checks=True,
                                initial_warmstart=warm, **{k: v[j:j + 1] for k, v in out.items()})
             mine.append(j)
         if then is not None:

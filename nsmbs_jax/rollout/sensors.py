@@ -37,8 +37,8 @@ def sensor_model(scene, lean: bool = False, listed: bool = False) -> mujoco.MjMo
     full model's ``sensordata``. The object-origin, actuator-force and clock sensors that follow them
     are left out: the native backend computes them from the recorded state (:class:`StateColumns`),
     since with MuJoCo's sleeping on every sensor costs a sleep check in each of the three sensor
-    stages of every step (about 11 % of a step on Kuka + cube, benchmarks/RESULTS.md session 16;
-    about 150 instructions a check on Kuka + mug, session 20).
+    stages of every step (about 11 % of a step on Kuka + cube, ``benchmarks/sensor_split.py``;
+    about 150 instructions a check on Kuka + mug).
 
     ``listed``: every contact pair listed and MuJoCo's broadphase off
     (:func:`~nsmbs_jax.scenes.compose.list_contact_pairs`; the same contacts in the same order)."""

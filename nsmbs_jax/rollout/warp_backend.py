@@ -81,7 +81,7 @@ STEP_IO = ("inout", "in", "out", "none")
 
 def step_io() -> str:
     """Which of the step's control (``in``) and sensor row (``out``) go through a computed buffer:
-    ``NSMBS_WARP_STEP_IO``, default ``inout`` (the others are for ``benchmarks/warp_graph_probe.py``)."""
+    ``NSMBS_WARP_STEP_IO``, default ``inout`` (the others show the per-step recapture described in :func:`make_batch_rollout`)."""
     io = os.environ.get("NSMBS_WARP_STEP_IO", "inout").lower()
     if io not in STEP_IO:
         from ..errors import InputError
@@ -125,7 +125,7 @@ def world_streams() -> int:
     step is latency-bound: a chain of about 100 kernels, each too short to fill the card, so ``k``
     shorter chains side by side might take little longer than one. On an H200 they did not
     overlap: a 10-seed generation of 500 worlds took 0.81 s in one part and 0.89, 1.02 and 1.14 s in
-    2, 4 and 8 (benchmarks/RESULTS.md, session 41). No value depends on it."""
+    2, 4 and 8 (``bash benchmarks/gpu_probe.sh streams`` on an H200). No value depends on it."""
     return _steps_from_env("NSMBS_WARP_STREAMS", 1, 16, what="streams")
 
 
@@ -271,7 +271,7 @@ def rollout_mode() -> str:
     the whole episode in one FFI call, captured graphs of ``NSMBS_WARP_GRAPH_STEPS`` steps replayed) or ``step`` (``mjx.step``
     in a ``jax.lax.scan``, one FFI call a step). ``NSMBS_WARP_ROLLOUT`` picks it. Both give the same
     records; on an H200 the 10-seed generation's 500 episodes took 0.781 s by episode and 0.829 s by
-    step (benchmarks/RESULTS.md, session 32)."""
+    step (``bash benchmarks/gpu_probe.sh episode`` on an H200)."""
     mode = os.environ.get("NSMBS_WARP_ROLLOUT", "episode").strip().lower()
     if mode not in ROLLOUT_MODES:
         from ..errors import InputError
@@ -319,8 +319,8 @@ def make_batch_rollout(scene, nworld: int, contacts: int | None = None):
     # stacked controls or outputs. Otherwise XLA's dynamic-slice fusion hands MuJoCo Warp's FFI call a
     # pointer into the stacked array, at a new address every step; MJX's WARP graph mode keys its
     # CUDA graphs by buffer address, so it captured a new graph at every step: 19.7 ms a step against
-    # 0.68 ms at 512 worlds on an H100 (benchmarks/warp_graph_probe.py, RESULTS.md session 10).
-    # NSMBS_WARP_STEP_IO=in|out|none keeps only one side or neither (for that probe). NSMBS_WARP_UNROLL
+    # 0.68 ms at 512 worlds on an H100.
+    # NSMBS_WARP_STEP_IO=in|out|none keeps only one side or neither (to see that recapture). NSMBS_WARP_UNROLL
     # sets the scan's unroll (scan_unroll).
     io, unroll = step_io(), scan_unroll()
 

@@ -21,7 +21,8 @@ class RunConfig:
 
     ``iterations`` / ``ls_iterations`` cap the constraint solver and its line search (the scene's
     ``SceneOptions``). The reference is 20/10. On a GPU fewer iterations make a step cheaper; 6/6
-    keeps all 14 fixture grasps, while 2/4 loses 9 (``benchmarks/solver_fidelity.py``).
+    keeps 13 of the 14 fixture grasps (it loses Pepper + mug's) and 91 % of the outcomes near them,
+    while 2/4 loses 13 (``benchmarks/solver_fidelity.py``).
 
     ``gripper_slot`` mounts the gripper's fingers in that slot (robots with finger slots, Baxter 1 to
     4); ``None`` takes the slot the reference used with the object (Baxter: 2 for the mug and the pin,
@@ -52,7 +53,8 @@ class RunConfig:
         from ..evaluate import BACKENDS
         from ..policy import INTERPOLATIONS
         from ..scenes import get_object, get_robot
-        get_robot(self.robot)
+        from ..scenes.robots import robot_name
+        object.__setattr__(self, "robot", robot_name(self.robot))  # an alias (kuka) becomes the registered name
         get_object(self.object)
         if self.seeds < 1:
             raise InputError(f"seeds must be >= 1, got {self.seeds}")

@@ -64,9 +64,9 @@ class SceneOptions:
     ``integrator`` is ``"implicitfast"`` (the default: joint damping and actuator velocity terms
     taken implicitly) or ``"euler"`` (semi-implicit Euler; MuJoCo still takes joint damping
     implicitly). On MuJoCo Warp the implicit stage is 18 % of a 512-world step (H100), but Euler
-    changes the physics a search sees: it loses the good grasp on 4 of the 14 fixtures (Kuka with
-    the cube, gamepad, pin and sphere) and flips 15.5 % of the outcomes near the grasps
-    (``benchmarks/solver_fidelity.py --variant euler``; benchmarks/RESULTS.md, session 41), so it
+    changes the physics a search sees: it loses the good grasp on 7 of the 14 fixtures and keeps
+    82 % of the outcomes near the grasps
+    (``benchmarks/solver_fidelity.py --variant euler``, benchmarks/RESULTS.md), so it
     is there to measure, not to use.
     """
 
@@ -208,7 +208,7 @@ def device_model(model: mujoco.MjModel, box_box: str = "primitive") -> mujoco.Mj
     GJK pairs, such as meshes and cylinders, to libccd, and no model made here runs in C), and MJX's
     JAX implementation does not read it. With it, Warp's episodes on its CPU device meet the native
     backend's outcomes where GJK's contacts flipped 3 of 24 near-grasp episodes and moved the object
-    up to 14 cm (benchmarks/RESULTS.md, session 42). ``"gjk"`` keeps MuJoCo Warp's default, to
+    up to 14 cm (``benchmarks/warp_parity.py``). ``"gjk"`` keeps MuJoCo Warp's default, to
     compare."""
     if box_box not in BOX_BOX:
         from ..errors import InputError
@@ -388,7 +388,8 @@ def _set_class(geom, cls):
 
 @functools.lru_cache(maxsize=32)
 def build_scene(robot: str, obj: str, options: SceneOptions = SceneOptions()) -> Scene:
-    """Composes and compiles the scene of ``robot`` with ``obj`` (cached per process)."""
+    """Composes and compiles the scene of ``robot`` (its registered name or an alias) with ``obj``
+    (cached per process)."""
     rspec, ospec = get_robot(robot), get_object(obj)
     spec = _build_spec(rspec, ospec, options)
     model = spec.compile()

@@ -102,8 +102,8 @@ class RobotSpec:
         instructions a step on 9 of Kuka's and Baxter's 10 scenes (Kuka + mug, 214 pairs: 1 % more),
         whose links come near the table only now and then.
         Pepper's hand works just above the table, where the pairs' bounding spheres pass more
-        capsule-table tests to the narrow phase than MuJoCo's oriented boxes do (benchmarks/RESULTS.md,
-        session 17), so it keeps the broadphase.
+        capsule-table tests to the narrow phase than MuJoCo's oriented boxes do, so it keeps
+        the broadphase.
       contact_budget: contacts one world of this robot's scenes may need at once, with room to spare
         (times the object's ``contact_factor``: ``Scene.contact_budget``). MJX's JAX implementation
         keeps that many of each contact dimension, the most penetrating
@@ -287,9 +287,20 @@ ROBOTS: dict[str, RobotSpec] = {
 }
 
 
+#: names users type for a robot, each mapped to its registered name
+ROBOT_ALIASES = {"kuka": "kuka_iiwa14", "iiwa": "kuka_iiwa14", "iiwa14": "kuka_iiwa14"}
+
+
+def robot_name(name: str) -> str:
+    """The registered name of robot ``name`` (an alias such as ``kuka`` included), or a one-line
+    :class:`InputError` naming the known robots."""
+    name = ROBOT_ALIASES.get(name.lower(), name) if isinstance(name, str) else name
+    if name not in ROBOTS:
+        aliases = ", ".join(f"{a} = {n}" for a, n in ROBOT_ALIASES.items())
+        raise InputError(f"unknown robot '{name}' (known: {', '.join(ROBOTS)}; aliases: {aliases})")
+    return name
+
+
 def get_robot(name: str) -> RobotSpec:
-    """Returns the registered robot ``name`` or raises a one-line :class:`InputError`."""
-    try:
-        return ROBOTS[name]
-    except KeyError:
-        raise InputError(f"unknown robot '{name}' (known: {', '.join(ROBOTS)})") from None
+    """Returns the registered robot ``name`` (or alias) or raises a one-line :class:`InputError`."""
+    return ROBOTS[robot_name(name)]

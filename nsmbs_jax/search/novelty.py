@@ -13,7 +13,7 @@ def squared_distances(x, y):
     A sum of ``D`` broadcast ``[X, Y]`` terms, one per coordinate, added in coordinate order: the
     value of ``((x[:, None] - y[None]) ** 2).sum(-1)`` to its last bit or so (XLA may add that one in
     another order), which XLA's CPU backend runs as a reduction over a minor axis of 3 or 4 and about
-    30x slower (15 ms against 0.5 ms for 150 x 10,150 x 3 here, session 28).
+    30x slower (15 ms against 0.5 ms for 150 x 10,150 x 3 on the 2-core developer machine).
     """
     d2 = (x[:, 0, None] - y[None, :, 0]) ** 2
     for j in range(1, x.shape[1]):
