@@ -270,22 +270,45 @@ def _f(v):
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    p.add_argument("--scenes", nargs="+", default=["kuka_iiwa14/cube"])
-    p.add_argument("--backends", nargs="+", default=["native"])
+    from .evaluate import BACKENDS
+    from .scenes.objects import OBJECTS
+    from .scenes.robots import ROBOT_ALIASES, ROBOTS
+    p = argparse.ArgumentParser(prog="nsmbs bench", description=__doc__.split("\n")[0])
+    p.add_argument("--robot", nargs="+", default=None, metavar="R",
+                   help=f"robots to time (with --object: every pair; {', '.join(ROBOTS)}; aliases {', '.join(ROBOT_ALIASES)})")
+    p.add_argument("--object", nargs="+", default=None, metavar="O", help=f"objects to time ({', '.join(OBJECTS)})")
+    p.add_argument("--scenes", nargs="+", default=None, metavar="ROBOT/OBJECT",
+                   help="scenes as robot/object pairs, instead of --robot and --object (default kuka_iiwa14/cube)")
+    p.add_argument("--backend", "--backends", dest="backends", nargs="+", default=["native"], choices=BACKENDS,
+                   help="backends to time (default native)")
     p.add_argument("--batches", nargs="*", type=int, default=[64], help="batch sizes (none: search timing only)")
-    p.add_argument("--threads", nargs="+", type=int, default=[1, 2])
-    p.add_argument("--repeats", type=int, default=3)
+    p.add_argument("--threads", nargs="+", type=int, default=[1, 2], help="native: thread counts to time (default 1 2)")
+    p.add_argument("--repeats", type=int, default=3, help="timed rounds per row (default 3)")
     p.add_argument("--steps", type=int, default=None, help="cut episodes to this many steps (tiny runs)")
-    p.add_argument("--solver", nargs=2, type=int, action="append", help="mjx/warp: solver iterations / line-search pair (repeatable; default: the scene's)")
+    p.add_argument("--solver", nargs=2, type=int, action="append", metavar=("ITER", "LS"),
+                   help="mjx/warp: solver iterations / line-search pair (repeatable; default: the scene's)")
     p.add_argument("--timestep", type=float, default=None, help="physics step in seconds (default: the scene's 0.005)")
     p.add_argument("--no-sleep", action="store_true", help="native: MuJoCo's sleeping off (ours and raw alike)")
     p.add_argument("--search", type=int, default=0, help="also time this many NSMBS generations (paper sizes)")
-    p.add_argument("--search-seeds", type=int, default=1)
+    p.add_argument("--search-seeds", type=int, default=1, help="seeds of the timed search (default 1)")
     p.add_argument("--no-raw", action="store_true", help="warp: time ours alone, without raw MuJoCo Warp alongside")
-    p.add_argument("--json")
-    p.add_argument("--markdown")
+    p.add_argument("--json", help="write the rows to this JSON file (rewritten after every row)")
+    p.add_argument("--markdown", help="write the tables to this Markdown file")
     a = p.parse_args(argv)
+    if a.scenes and (a.robot or a.object):
+        p.error("give --scenes or --robot/--object, not both")
+    if a.robot or a.object:
+        from .scenes.robots import robot_name
+        from .errors import InputError
+        try:
+            robots = [robot_name(r) for r in (a.robot or ["kuka_iiwa14"])]
+        except InputError as exc:
+            p.error(str(exc))
+        for o in a.object or []:
+            if o not in OBJECTS:
+                p.error(f"unknown object '{o}' (known: {', '.join(OBJECTS)})")
+        a.scenes = [f"{r}/{o}" for r in robots for o in (a.object or ["cube"])]
+    a.scenes = a.scenes or ["kuka_iiwa14/cube"]
     import nsmbs_jax  # noqa: F401  (XLA flags before jax starts)
     from nsmbs_jax.evaluate import JITTABLE
     rows = []

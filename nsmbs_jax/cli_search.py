@@ -1,6 +1,7 @@
 """Sub-commands of ``nsmbs`` that evaluate genomes, run searches and report on them."""
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 
@@ -165,23 +166,31 @@ def _cmd_clauses(args):
         write_json(args.json, res)
 
 
+BACKEND_HELP = ("backend: native (C rollouts on CPU threads), mjx (MJX, JAX) or warp (MJX, MuJoCo Warp); default: native on the CPU; "
+                "on a GPU warp if warp-lang is installed, else mjx")
+from .scenes.objects import OBJECTS  # noqa: E402
+from .scenes.robots import ROBOT_ALIASES, ROBOTS  # noqa: E402
+from .search import ALGORITHMS  # noqa: E402
+
+ROBOT_HELP = f"robot: {', '.join(ROBOTS)} (aliases {', '.join(ROBOT_ALIASES)})"
+OBJECT_HELP = f"object: {', '.join(OBJECTS)}"
 GRIPPER_SLOT_HELP = ("finger mounting slot of a gripper that has several (Baxter: 1 to 4, 9.5 mm apart); "
                      "default: the slot the reference used with the object (Baxter: 2 for mug and pin, else 3)")
 
 
 def add_commands(sub):
     s = sub.add_parser("replay", help="render a repertoire entry or any genome headless (.mp4, .gif, .png strip)")
-    s.add_argument("dir", nargs="?")
-    s.add_argument("--index", type=int)
-    s.add_argument("--genome")
-    s.add_argument("--robot")
-    s.add_argument("--object")
-    s.add_argument("--fps", type=int, default=25)
-    s.add_argument("-o", "--output", required=True)
+    s.add_argument("dir", nargs="?", help="a run directory (with --index)")
+    s.add_argument("--index", type=int, help="row of the run's repertoire to render")
+    s.add_argument("--genome", help="a .npy genome [G] or [1, G] to render instead (with --robot and --object)")
+    s.add_argument("--robot", help=ROBOT_HELP)
+    s.add_argument("--object", help=OBJECT_HELP)
+    s.add_argument("--fps", type=int, default=25, help="frames per second of the video (default 25)")
+    s.add_argument("-o", "--output", required=True, help="output file: .mp4, .gif, or .png for a strip of 8 frames")
     s.set_defaults(func=_cmd_replay)
     s = sub.add_parser("export", help="successful trajectories of a run as one dataset file (.npz)")
-    s.add_argument("dir")
-    s.add_argument("-o", "--output", required=True)
+    s.add_argument("dir", help="a run directory")
+    s.add_argument("-o", "--output", required=True, help="the dataset file (.npz; schema: docs/run-directory.md)")
     s.add_argument("--stride", type=int, default=10, help="keep every stride-th step")
     s.add_argument("--min-robustness", type=float, default=None, metavar="R",
                    help="keep only entries whose robustness (nsmbs robustness) is at least R, in [0, 1]")
@@ -204,33 +213,39 @@ def add_commands(sub):
     sub.add_parser("bench", help="throughput benchmark (nsmbs bench --help; results in benchmarks/RESULTS.md)", add_help=False)
 
     s = sub.add_parser("evaluate", help="evaluate genomes (.npy, [B, G]) on a robot/object scene")
-    s.add_argument("--robot", required=True)
-    s.add_argument("--object", required=True)
-    s.add_argument("--genomes", required=True)
-    s.add_argument("--backend", help="native (C rollouts on CPU threads), mjx (MJX, JAX) or warp (MJX, MuJoCo Warp); default: native on the CPU; on a GPU warp if warp-lang is installed, else mjx")
-    s.add_argument("--threads", type=int)
+    s.add_argument("--robot", required=True, help=ROBOT_HELP)
+    s.add_argument("--object", required=True, help=OBJECT_HELP)
+    s.add_argument("--genomes", required=True, help="a .npy file of genomes [B, G] in [-1, 1]")
+    s.add_argument("--backend", help=BACKEND_HELP)
+    s.add_argument("--threads", type=int, help="native: C threads (default: all cores)")
     s.add_argument("--gripper-slot", type=int, dest="gripper_slot", metavar="SLOT",
                    help=GRIPPER_SLOT_HELP)
     s.add_argument("--json", help="write the full outcome here")
     s.set_defaults(func=_cmd_evaluate)
 
     s = sub.add_parser("run", help="run a search (NSMBS or a baseline) and write its run directory")
-    s.add_argument("--robot")
-    s.add_argument("--object")
-    s.add_argument("--algo")
-    s.add_argument("--seeds", type=int)
-    s.add_argument("--seed", type=int)
-    s.add_argument("--generations", type=int)
-    s.add_argument("--backend", help="native (C rollouts on CPU threads), mjx (MJX, JAX) or warp (MJX, MuJoCo Warp); default: native on the CPU; on a GPU warp if warp-lang is installed, else mjx")
-    s.add_argument("--threads", type=int)
-    s.add_argument("--mu", type=int)
-    s.add_argument("--lam", type=int)
-    s.add_argument("--k", type=int)
+    from .runs import RunConfig
+    from .search import SearchConfig
+    run_d = {f.name: f.default for f in dataclasses.fields(RunConfig)}
+    search_d = {f.name: f.default for f in dataclasses.fields(SearchConfig)}
+    s.add_argument("--robot", help=ROBOT_HELP + f" (default {run_d['robot']})")
+    s.add_argument("--object", help=OBJECT_HELP + f" (default {run_d['object']})")
+    s.add_argument("--algo", help=f"search algorithm: {', '.join(ALGORITHMS)} (default {run_d['algo']})")
+    s.add_argument("--seeds", type=int, help=f"independent runs, vmapped in one program (default {run_d['seeds']})")
+    s.add_argument("--seed", type=int, help=f"first seed; runs use seed .. seed + seeds - 1 (default {run_d['seed']})")
+    s.add_argument("--generations", type=int, help=f"generations after the initial population (default {run_d['generations']})")
+    s.add_argument("--backend", help=BACKEND_HELP)
+    s.add_argument("--threads", type=int, help="native: C threads (default: all cores)")
+    s.add_argument("--mu", type=int, help=f"population size (default {search_d['mu']})")
+    s.add_argument("--lam", type=int, help=f"children per generation (default {search_d['lam']})")
+    s.add_argument("--k", type=int, help=f"nearest neighbours of the novelty (default {search_d['k']})")
     s.add_argument("--archive-add", type=int, dest="archive_add",
                    help="children added to the novelty archive each generation (default 10; at most --lam)")
-    s.add_argument("--checkpoint-every", type=int, dest="checkpoint_every")
+    s.add_argument("--checkpoint-every", type=int, dest="checkpoint_every",
+                   help=f"generations between checkpoints (default {run_d['checkpoint_every']})")
     s.add_argument("--solver", nargs=2, type=int, metavar=("ITER", "LS"),
-                   help="constraint solver / line-search iteration caps (default 20 10; 6 6 is faster on a GPU and kept every fixture grasp)")
+                   help="constraint solver / line-search iteration caps (default 20 10; 6 6 is faster on a GPU and keeps "
+                        "13 of the 14 fixture grasps: benchmarks/RESULTS.md)")
     s.add_argument("--gripper-slot", type=int, dest="gripper_slot", metavar="SLOT",
                    help=GRIPPER_SLOT_HELP)
     s.add_argument("--no-sleep", action="store_true", dest="no_sleep",
@@ -244,20 +259,20 @@ def add_commands(sub):
     s.set_defaults(func=_cmd_run)
 
     s = sub.add_parser("resume", help="continue a run directory from its latest good checkpoint")
-    s.add_argument("dir")
+    s.add_argument("dir", help="a run directory")
     s.add_argument("--generations", type=int, help="new target generation count")
-    s.add_argument("--quiet", action="store_true")
+    s.add_argument("--quiet", action="store_true", help="no progress bar")
     s.set_defaults(func=_cmd_resume)
 
     s = sub.add_parser("clauses", help="which clause of the success test a run's population fails, seed by seed")
-    s.add_argument("dir")
+    s.add_argument("dir", help="a run directory")
     s.add_argument("--generation", type=int, help="checkpoint to read the population from (default: the latest)")
-    s.add_argument("--threads", type=int)
+    s.add_argument("--threads", type=int, help="native: C threads (default: all cores)")
     s.add_argument("--json", help="also write the shares here")
     s.set_defaults(func=_cmd_clauses)
 
     s = sub.add_parser("report", help="figures and tables from one or more run directories")
-    s.add_argument("dirs", nargs="+")
+    s.add_argument("dirs", nargs="+", help="run directories (runs of one config are pooled into one group)")
     s.add_argument("-o", "--output", required=True, help="folder for figures/ and the tables")
     s.set_defaults(func=_cmd_report)
     return sub

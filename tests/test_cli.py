@@ -46,6 +46,7 @@ def test_scene_png(tmp_path, capsys):
 
 @pytest.mark.parametrize("argv,pattern", [
     (["scene", "r2d2", "cube", "-o", "X"], "unknown robot 'r2d2'"),
+    (["report", "nowhere", "-o", "X"], "not a finished run directory"),
     (["scene", "baxter", "teapot", "-o", "X"], "unknown object 'teapot'"),
     (["scene", "baxter", "cube", "-o", "/no/such/dir/s.xml"], "output folder does not exist"),
     (["scene", "baxter", "cube", "-o", "X", "--gripper-slot", "5"], "gripper slot must be an integer from 1 to 4 for baxter"),
@@ -79,6 +80,7 @@ def test_import_urdf(tmp_path, capsys):
     ("missing_mesh", "missing mesh"),
     ("unknown_link", "unknown link 'nolink'"),
     ("missing_file", "URDF file not found"),
+    ("undefined_child", "joint 'j' names child link 'ghost', which no <link> defines"),
 ])
 def test_import_urdf_bad_input(kind, pattern, tmp_path, capsys):
     src, out = tmp_path / "r.urdf", tmp_path / "r.xml"
@@ -91,6 +93,8 @@ def test_import_urdf_bad_input(kind, pattern, tmp_path, capsys):
     elif kind == "unknown_link":
         src.write_text(GOOD_URDF)
         argv += ["--ee-link", "nolink"]
+    elif kind == "undefined_child":
+        src.write_text(GOOD_URDF.replace('<child link="tip"/>', '<child link="ghost"/>'))
     assert main(argv) == 2
     assert re.search(pattern, err_line(capsys))
     assert out.read_text() == "previous content"

@@ -97,7 +97,10 @@ def _label(s, labels_need_scene):
 
 
 def report(dirs, out: str) -> list[str]:
-    import matplotlib
+    try:
+        import matplotlib
+    except ImportError:
+        raise InputError("nsmbs report draws with matplotlib, which is not installed: pip install -e \".[plot]\"") from None
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 

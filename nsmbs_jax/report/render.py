@@ -48,7 +48,7 @@ class FrameRenderer:
 def render_scene_png(scene, path, height=480, width=640, qpos=None):
     """Renders the scene in its episode start pose (the ``start`` key frame), or at ``qpos``, to a PNG file."""
     import mujoco
-    from PIL import Image
+    Image = _plot_extra("PIL.Image")
 
     data = mujoco.MjData(scene.model)
     scene.reset(data)
@@ -67,9 +67,21 @@ def _atomic_save(write, path):
     os.replace(tmp, path)
 
 
+def _plot_extra(name):
+    """The plot extra's module ``name``, or the one-line error saying how to install it."""
+    import importlib
+
+    from ..errors import InputError
+    try:
+        return importlib.import_module(name)
+    except ImportError:
+        raise InputError(f"pictures and videos need {name.split('.')[0]}, which is not installed: "
+                         "pip install -e \".[plot]\"") from None
+
+
 def save_frames(frames, path, fps=25):
     """Writes frames as .mp4/.gif (imageio) or a .png strip of up to 8 frames."""
-    from PIL import Image
+    Image = _plot_extra("PIL.Image")
 
     ext = os.path.splitext(path)[1].lower()
     if ext == ".png":
@@ -80,7 +92,7 @@ def save_frames(frames, path, fps=25):
         ims = [Image.fromarray(f) for f in frames]
         _atomic_save(lambda p: ims[0].save(p, format="GIF", save_all=True, append_images=ims[1:], duration=int(1000 / fps), loop=0), path)
     elif ext == ".mp4":
-        import imageio.v2 as imageio
+        imageio = _plot_extra("imageio.v2")
         def w(p):
             with imageio.get_writer(p, fps=fps, format="FFMPEG", codec="libx264") as wr:
                 for f in frames:

@@ -38,9 +38,17 @@ def _parse(path: str):
     if not os.path.isfile(path):
         raise InputError(f"URDF file not found: {path}")
     try:
-        ET.parse(path)
+        root = ET.parse(path).getroot()
     except ET.ParseError as exc:
         raise InputError(f"malformed URDF {path}: {exc}") from None
+    links = {e.get("name") for e in root.findall("link")}
+    for joint in root.findall("joint"):
+        for end in ("parent", "child"):
+            e = joint.find(end)
+            name = e.get("link") if e is not None else None
+            if name not in links:
+                what = f"{end} link '{name}', which no <link> defines" if name else f"no {end} link"
+                raise InputError(f"malformed URDF {path}: joint '{joint.get('name')}' names {what}")
     base = os.path.dirname(os.path.abspath(path))
     try:
         urdf = yourdfpy.URDF.load(path, load_meshes=False, build_scene_graph=True,
