@@ -10,9 +10,20 @@ import time
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 from nsmbs_jax.runs import RunConfig, sweep  # noqa: E402
-from nsmbs_jax.search import SearchConfig  # noqa: E402
+from nsmbs_jax.search import ALGORITHMS, SearchConfig  # noqa: E402
 
 QUICK = dict(generations=3, seeds=2, mu=12, lam=6, k=3)
+
+ALGOS = tuple(ALGORITHMS)  # nsmbs, nsmbs-no-b2, nsmbs-no-b3, ns, map-elites, random, random-ea
+
+#: the paper's experiments: (robot, object, algorithm) cells and the paper's budget (generations, seeds)
+EXPERIMENTS = {
+    "multi_robot": dict(section="§V-A", cells=[(r, "mug", "nsmbs") for r in ("baxter", "pepper", "kuka_iiwa14")],
+                        generations=1000, seeds=10),
+    "comparison": dict(section="§V-B", cells=[("baxter", "mug", a) for a in ALGOS], generations=2000, seeds=20),
+    "objects": dict(section="§V-C", cells=[("baxter", o, "nsmbs") for o in ("cube", "sphere", "mug", "pin", "gamepad")],
+                    generations=1000, seeds=10),
+}
 
 
 def parse(description, generations, seeds):

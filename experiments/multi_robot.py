@@ -3,8 +3,9 @@
 Reproduces: repertoire sizes (13148 +- 4574 Baxter, 3490 +- 4706 Pepper, 3929 +- 2262 Kuka),
 coverage and sample efficiency per robot (Fig. 2), mug grasp-style shares (Fig. 3).
 """
-from common import execute, parse
+from common import EXPERIMENTS, execute, parse
 
 if __name__ == "__main__":
-    args = parse(__doc__.splitlines()[0], generations=1000, seeds=10)
-    execute("multi_robot", args, [(r, "mug", "nsmbs") for r in ("baxter", "pepper", "kuka_iiwa14")])
+    e = EXPERIMENTS["multi_robot"]
+    args = parse(__doc__.splitlines()[0], generations=e["generations"], seeds=e["seeds"])
+    execute("multi_robot", args, e["cells"])

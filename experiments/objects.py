@@ -2,8 +2,9 @@
 
 Reproduces: sample efficiency per generation per object (Fig. 7) and runs with a grasp (7/10 to 10/10).
 """
-from common import execute, parse
+from common import EXPERIMENTS, execute, parse
 
 if __name__ == "__main__":
-    args = parse(__doc__.splitlines()[0], generations=1000, seeds=10)
-    execute("objects", args, [("baxter", o, "nsmbs") for o in ("cube", "sphere", "mug", "pin", "gamepad")])
+    e = EXPERIMENTS["objects"]
+    args = parse(__doc__.splitlines()[0], generations=e["generations"], seeds=e["seeds"])
+    execute("objects", args, e["cells"])

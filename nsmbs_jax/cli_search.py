@@ -124,6 +124,8 @@ def _cmd_report(args):
     paths = report(args.dirs, args.output)
     for p in paths:
         print(f"wrote {p}")
+    with open(os.path.join(args.output, "stats.md")) as fh:
+        print("\n" + fh.read(), end="")
 
 
 def _cmd_replay(args):

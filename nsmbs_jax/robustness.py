@@ -210,7 +210,7 @@ def robustness(run_dir, trials: int = 32, seed: int = 0, sample: int | None = No
     Deterministic for a given seed. Episodes run ``batch`` at a time."""
     from .evaluate import make_evaluator
     from .outcome import STYLES
-    from .report.replay import run_config, run_repertoire, scene_options
+    from .runs.folder import run_config, run_repertoire, scene_options
     if not isinstance(trials, int) or trials < 1:
         raise InputError(f"--trials must be an integer >= 1, got {trials}")
     if sample is not None and sample < 1:

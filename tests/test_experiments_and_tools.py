@@ -281,3 +281,62 @@ def test_warp_parity_tiny(tmp_path):
     assert row["native_success"] == [True, False] and max(row["b1_diff_mm"]) < 5
     with pytest.raises(InputError, match="no fixture kuka_iiwa14/teapot"):
         main(["--fixtures", "kuka_iiwa14/teapot"])
+
+
+def _campaign(*args):
+    return subprocess.run([sys.executable, os.path.join(ROOT, "experiments", "campaign.py"), *map(str, args)],
+                          capture_output=True, text=True, cwd=os.path.join(ROOT, "experiments"))
+
+
+def _folder_bytes(d):
+    """Every file of a run folder but its timing (and its checkpoints: compared by what they restore)."""
+    out = {}
+    for f in ("summary.json", "metrics.jsonl", "repertoire.npz", "config.json"):
+        p = os.path.join(d, f)
+        if os.path.exists(p):
+            out[f] = open(p, "rb").read() if f != "config.json" else {k: v for k, v in json.load(open(p)).items() if k != "versions"}
+    return out
+
+
+@pytest.mark.slow
+@pytest.mark.timeout(1500)
+def test_campaign_window_travels_in_parts_and_continues_exactly(tmp_path):
+    """A window cut short after one generation, its runs packed into parts of about 10 KiB, unpacked in
+    another folder and continued there: every run ends with the records of the uninterrupted campaign."""
+    from nsmbs_jax.runs import checkpoint
+    base = ["--experiments", "multi_robot", "--quick", "--backend", "native", "--threads", "2"]
+    r = _campaign("run", "--out", tmp_path / "whole", *base)
+    assert r.returncode == 0, r.stderr[-2000:]
+    r = _campaign("run", "--out", tmp_path / "window", *base, "--stop-after", 1)
+    assert r.returncode == 0, r.stderr[-2000:]
+    st = _campaign("status", "--out", tmp_path / "window").stdout
+    assert st.count("multi_robot") == 3 and "done" not in st, st
+    r = _campaign("pack", "--out", tmp_path / "window", "--parts", tmp_path / "parts", "--part-mb", 0.01)
+    assert r.returncode == 0, r.stderr
+    manifest = json.load(open(tmp_path / "parts" / "manifest.json"))
+    assert len(manifest["parts"]) >= 2 and all(p["bytes"] <= 0.01 * 2**20 for p in manifest["parts"])
+    r = _campaign("unpack", "--parts", tmp_path / "parts", "--out", tmp_path / "later")
+    assert r.returncode == 0, r.stderr
+    for d in (tmp_path / "later" / "multi_robot").iterdir():
+        if (d / "checkpoints").is_dir():
+            assert len(checkpoint.available(str(d / "checkpoints"))) == 1  # only the newest travelled
+    r = _campaign("run", "--out", tmp_path / "later", *base)
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert "done" in _campaign("status", "--out", tmp_path / "later").stdout
+    for d in sorted((tmp_path / "whole" / "multi_robot").iterdir()):
+        if (d / "config.json").exists():
+            assert _folder_bytes(str(d)) == _folder_bytes(str(tmp_path / "later" / "multi_robot" / d.name)), d.name
+    assert (tmp_path / "later" / "multi_robot" / "report" / "table.md").exists()
+
+
+def test_campaign_bad_input_is_one_line(tmp_path):
+    r = _campaign("run", "--out", tmp_path, "--experiments", "nonsense")
+    assert r.returncode == 2 and r.stderr.count("\n") == 1 and "unknown experiment nonsense" in r.stderr
+    r = _campaign("unpack", "--parts", tmp_path / "none", "--out", tmp_path / "x")
+    assert r.returncode == 2 and "has no manifest.json" in r.stderr
+    (tmp_path / "p").mkdir()
+    (tmp_path / "p" / "campaign.tar.gz.000").write_bytes(b"abc")
+    (tmp_path / "p" / "manifest.json").write_text(json.dumps({"parts": [{"name": "campaign.tar.gz.000", "bytes": 3,
+                                                                         "sha256": "0" * 64}], "sha256": "0" * 64}))
+    r = _campaign("unpack", "--parts", tmp_path / "p", "--out", tmp_path / "x")
+    assert r.returncode == 2 and "does not match its SHA-256" in r.stderr and not (tmp_path / "x").exists()

@@ -219,6 +219,26 @@ def test_mjx_resume_is_exact(tmp_path):
     same(contents(a), contents(b))
 
 
+@pytest.mark.slow
+@pytest.mark.timeout(900)
+def test_mjx_pack_member_is_the_run_alone(tmp_path):
+    """On the jitted path a pack is one compiled program a chunk (asks, one evaluation, tells); on
+    the CPU its NSMBS member ends with the bytes of the NSMBS run alone (the configuration of
+    test_mjx_resume_is_exact, whose compiles the persistent cache shares)."""
+    from nsmbs_jax import sweep
+    s = SearchConfig(mu=6, lam=3, k=2, archive_size=20, archive_add=1)
+    cfg = small("mjx", seeds=1, generations=2, checkpoint_every=1, object="sphere", search=s)
+    other = small("mjx", seeds=1, generations=2, checkpoint_every=1, object="sphere", algo="random",
+                  search=dataclasses.replace(s, algo="random"))
+    a = str(tmp_path / "a")
+    run(cfg, a, progress=False)
+    sn, sr = sweep([cfg, other], str(tmp_path / "packed"), progress=False)
+    same(contents(a), contents(str(tmp_path / "packed" / "kuka_iiwa14-sphere-nsmbs")))
+    assert sr["complete"] and sr["algo"] == "random" and sr["seeds"][0]["evaluations"] == 6 + 2 * 3
+    (t,) = map(json.loads, open(tmp_path / "packed" / "kuka_iiwa14-sphere-random" / "timing.jsonl"))
+    assert t["packed_with"] == ["kuka_iiwa14-sphere-nsmbs"]
+
+
 def test_bad_configs_write_nothing(tmp_path, reference):
     d = str(tmp_path / "new")
     for bad in (dict(robot="r2d2"), dict(algo="bogus"), dict(backend="tpu9"), dict(seeds=0), dict(generations=-1),
@@ -240,7 +260,22 @@ def test_report(reference, tmp_path):
     names = {os.path.basename(p) for p in paths}
     assert {"coverage.png", "sample_efficiency.png", "sample_efficiency_per_generation.png", "touched_per_generation.png",
             "table.md", "table.csv"} <= names
-    assert all(os.path.getsize(p) > 100 for p in paths)
+    assert all(os.path.getsize(p) > 100 for p in paths if "stats" not in p)
+    assert "No pair" in open(tmp_path / "rep" / "stats.md").read()  # one condition: nothing to compare
+
+
+def test_report_tests_conditions_against_each_other(reference, tmp_path):
+    """Two conditions of two seeds each: a Mann-Whitney row per metric (identical runs: p = 1)."""
+    from nsmbs_jax.report.figures import report
+    other = tmp_path / "other"
+    shutil.copytree(reference, other)
+    s = json.load(open(other / "summary.json"))
+    s["algo"] = "ns"
+    json.dump(s, open(other / "summary.json", "w"))
+    report([reference, str(other)], str(tmp_path / "rep"))
+    rows = json.load(open(tmp_path / "rep" / "stats.json"))
+    assert {r["metric"] for r in rows} >= {"successes", "coverage", "sample_efficiency", "final_generation_sample_efficiency"}
+    assert all(r["a"] == "nsmbs" and r["b"] == "ns" and r["n_a"] == r["n_b"] == 2 and r["p_holm"] == 1.0 for r in rows)
 
 
 @settings(max_examples=60, deadline=None)
@@ -405,3 +440,65 @@ def test_versions_fall_back_to_loaded_modules(monkeypatch):
     v = runner._versions()
     assert v["mujoco"] == mujoco.__version__ and v["jax"] == jax.__version__ and v["nsmbs_jax"]
     assert v["mujoco-mjx"] is None and v["device"] == jax.devices()[0].device_kind
+
+
+def _algo(algo, **kw):
+    return small(algo=algo, search=SearchConfig(algo=algo, mu=12, lam=6, k=3, archive_size=50, archive_add=3,
+                                                me_cells=20), **kw)
+
+
+@pytest.mark.slow
+def test_a_packed_sweep_writes_what_each_run_writes_alone(tmp_path):
+    """Three algorithms x two seeds evaluated as one batch a generation (one with more children
+    than the others): each run folder holds the bytes of that run alone, and its timing says with
+    whom it was packed. One run is then extended beyond the others: it continues alone, and a
+    pack whose members start at different generations catches the laggards up first."""
+    from nsmbs_jax import sweep
+    cfgs = [_algo("nsmbs"), _algo("ns"), small(algo="map-elites", search=SearchConfig(
+        algo="map-elites", mu=12, lam=9, k=3, archive_size=50, archive_add=3, me_cells=20))]
+    packed = sweep(cfgs, str(tmp_path / "packed"), progress=False)
+    alone = [run(c, str(tmp_path / "alone" / c.algo), progress=False) for c in cfgs]
+    assert packed == alone
+    for c in cfgs:
+        p = str(tmp_path / "packed" / f"{c.robot}-{c.object}-{c.algo}")
+        same(contents(str(tmp_path / "alone" / c.algo)), contents(p))
+        (t,) = map(json.loads, open(os.path.join(p, "timing.jsonl")))
+        assert len(t["packed_with"]) == 2 and len(t["memory"]) == c.generations
+    longer = [dataclasses.replace(cfgs[0], generations=6)] + cfgs[1:]
+    sweep(longer, str(tmp_path / "packed"), progress=False)  # the nsmbs run goes on alone to 6
+    run(None, str(tmp_path / "alone" / "nsmbs"), resume=True, generations=6, progress=False)
+    same(contents(str(tmp_path / "alone" / "nsmbs")), contents(str(tmp_path / "packed" / "kuka_iiwa14-gamepad-nsmbs")))
+    longer = [dataclasses.replace(c, generations=7) for c in cfgs]  # from 6, 4, 4: the two at 4 first
+    sweep(longer, str(tmp_path / "packed"), progress=False)
+    for c in longer:
+        d = str(tmp_path / "alone" / c.algo)
+        run(None, d, resume=True, generations=7, progress=False)
+        same(contents(d), contents(str(tmp_path / "packed" / f"{c.robot}-{c.object}-{c.algo}")))
+
+
+def test_sweep_refuses_two_configurations_of_one_folder_before_anything_runs(tmp_path):
+    from nsmbs_jax import sweep
+    with pytest.raises(InputError, match="would share the run folder"):
+        sweep([small(), small(seeds=3)], str(tmp_path / "s"), progress=False)
+    assert os.listdir(tmp_path / "s") == []
+
+
+def test_a_packed_sweep_refuses_a_folder_with_other_contents_before_anything_runs(tmp_path):
+    from nsmbs_jax import sweep
+    (tmp_path / "s" / "kuka_iiwa14-gamepad-ns").mkdir(parents=True)
+    (tmp_path / "s" / "kuka_iiwa14-gamepad-ns" / "notes.txt").write_text("mine")
+    with pytest.raises(InputError, match="exists and is not empty"):
+        sweep([_algo("nsmbs"), _algo("ns")], str(tmp_path / "s"), progress=False)
+    assert sorted(os.listdir(tmp_path / "s")) == ["kuka_iiwa14-gamepad-ns"]
+    assert (tmp_path / "s" / "kuka_iiwa14-gamepad-ns" / "notes.txt").read_text() == "mine"
+
+
+def test_backend_options_from_the_environment_are_recorded(reference, tmp_path, monkeypatch, capsys):
+    cfg = json.load(open(os.path.join(reference, "config.json")))
+    assert "environment" in cfg and all(k.startswith("NSMBS_") for k in cfg["environment"])
+    d = str(tmp_path / "run")
+    shutil.copytree(reference, d)
+    monkeypatch.setenv("NSMBS_WARP_BOX_BOX", "gjk")
+    run(None, d, resume=True, progress=False)
+    err = capsys.readouterr().err
+    assert "started with other NSMBS_* options (NSMBS_WARP_BOX_BOX=None now gjk)" in err

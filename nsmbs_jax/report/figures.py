@@ -228,6 +228,13 @@ def report(dirs, out: str) -> list[str]:
                      "first_success_generation": np.mean(fs) if fs else None})
         if scored:
             rows[-1]["robustness_mean"] = float(scored[g]["robustness"].mean()) if g in scored else None
+    from .stats import compare, markdown
+    tests = compare({g.replace("\n", " "): per_seed_metrics(rs) for g, rs in groups.items()})
+    stats_p = os.path.join(out, "stats.md")
+    with open(stats_p, "w") as fh:
+        fh.write(markdown(tests))
+    with open(os.path.join(out, "stats.json"), "w") as fh:
+        json.dump(tests, fh, indent=1)
     csv_p = os.path.join(out, "table.csv")
     with open(csv_p, "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=list(rows[0]))
@@ -238,7 +245,26 @@ def report(dirs, out: str) -> list[str]:
         fh.write("| " + " | ".join(rows[0]) + " |\n|" + "---|" * len(rows[0]) + "\n")
         for r in rows:
             fh.write("| " + " | ".join(_fmt(v) for v in r.values()) + " |\n")
-    return written + [csv_p, md_p]
+    return written + [csv_p, md_p, stats_p, os.path.join(out, "stats.json")]
+
+
+def per_seed_metrics(runs) -> dict:
+    """{metric: one value per run (seed)} of loaded run folders, for :func:`~nsmbs_jax.report.stats.compare`:
+    the summary's ``successes`` (repertoire size), ``coverage``, ``sample_efficiency`` and
+    ``first_success_generation``, and ``final_generation_sample_efficiency``, the mean share of
+    successful children over the last 5 % of a run's generations (at least one)."""
+    out = {k: [] for k in ("successes", "coverage", "sample_efficiency", "first_success_generation")}
+    out["final_generation_sample_efficiency"] = []
+    for r in runs:
+        for s in r["summary"]["seeds"]:
+            for k in ("successes", "coverage", "sample_efficiency", "first_success_generation"):
+                out[k].append(s.get(k))
+        for c in r["curves"].values():
+            gens = sorted(g for g in c if g > 0)
+            if gens:
+                last = gens[-max(1, len(gens) // 20):]
+                out["final_generation_sample_efficiency"].append(float(np.mean([c[g] for g in last])))
+    return out
 
 
 def _fmt(v):

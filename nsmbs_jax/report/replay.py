@@ -1,36 +1,12 @@
 """Replay a genome headless (video, gif or frame strip) and export repertoires as learning datasets."""
 from __future__ import annotations
 
-import json
 import os
 
 import numpy as np
 
 from ..errors import InputError
-
-
-def run_config(run_dir):
-    """A run directory's stored ``config.json`` (one-line error where there is none)."""
-    try:
-        with open(os.path.join(run_dir, "config.json")) as fh:
-            return json.load(fh)
-    except FileNotFoundError:
-        raise InputError(f"{run_dir} is not a run directory (no config.json)") from None
-
-
-def scene_options(cfg):
-    """The run's physics options (solver caps and sleeping, as the run had them)."""
-    from ..runs import RunConfig
-    return RunConfig.from_stored(cfg).scene_options()
-
-
-def run_repertoire(run_dir):
-    """A run directory's repertoire (one-line error where it is empty or missing)."""
-    from ..runs.repertoire import load_repertoire
-    rep = load_repertoire(os.path.join(run_dir, "repertoire.npz"))
-    if rep["genome"].size == 0:
-        raise InputError(f"{run_dir} has an empty repertoire (no successful evaluation yet)")
-    return rep
+from ..runs.folder import run_config, run_repertoire, scene_options  # noqa: F401  (scene_options: replay's callers)
 
 
 def replay_frames(robot, obj, genome, fps=25, width=640, height=480, interpolation="cubic", options=None):

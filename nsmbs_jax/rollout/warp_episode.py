@@ -35,7 +35,7 @@ import warp as wp
 
 from . import sensors
 from .record import Record
-from .warp_backend import constraint_budget, graph_steps, not_an_overflow, opt_overrides, warp_model
+from .warp_options import constraint_budget, graph_steps, not_an_overflow, opt_overrides, warp_model
 
 
 @wp.func

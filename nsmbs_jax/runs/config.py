@@ -121,10 +121,11 @@ class RunConfig:
     def from_dict(cls, d: dict) -> "RunConfig":
         d = dict(d)
         known = {f.name for f in dataclasses.fields(cls)}
-        unknown = set(d) - known - {"versions"}
+        unknown = set(d) - known - {"versions", "environment"}
         if unknown:
             raise InputError(f"unknown config keys: {', '.join(sorted(unknown))}")
         d.pop("versions", None)
+        d.pop("environment", None)
         s = d.pop("search", {}) or {}
         if not isinstance(s, dict):
             raise InputError(f"search must be a table of SearchConfig fields, got {type(s).__name__}")

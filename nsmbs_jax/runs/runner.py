@@ -49,6 +49,13 @@ def _versions():
     return out
 
 
+def environment() -> dict:
+    """The ``NSMBS_*`` environment variables set in this process: the backend options outside the
+    config (``NSMBS_WARP_BOX_BOX`` picks the collider, ``NSMBS_WARP_DETERMINISTIC`` MuJoCo Warp's
+    determinism; docs/backends.md), recorded in ``config.json`` so that a run says how it ran."""
+    return {k: v for k, v in sorted(os.environ.items()) if k.startswith("NSMBS_")}
+
+
 def _device_kind():
     """The first JAX device's kind (e.g. ``NVIDIA H100 80GB HBM3``, ``cpu``)."""
     return getattr(jax.devices()[0], "device_kind", None)
@@ -107,53 +114,39 @@ def _prepare_dir(out_dir, resume, overwrite):
     os.makedirs(out_dir, exist_ok=True)
 
 
-def run(config: RunConfig, out_dir: str, *, resume: bool = False, overwrite: bool = False, progress: bool = True,
-        generations: int | None = None, stop_after: int | None = None) -> dict:
-    """Runs (or resumes) ``config`` in ``out_dir``; returns the summary (also in summary.json).
+class _RunFolder:
+    """One run of a pack: its configuration, run directory, per-seed host counts, records and
+    checkpoints. The records are those of the run alone whichever pack it runs in."""
 
-    ``generations`` overrides the target when resuming; ``stop_after`` stops (with a checkpoint)
-    after that many generations of this call, as an interruption would (for tests).
-    """
-    from ..evaluate import default_backend, make_evaluator
-    from ..search import make_search
+    def __init__(self, config: RunConfig, out_dir: str, backend: str):
+        self.config, self.dir, self.backend = config, out_dir, backend
+        R = self.runs = config.runs
+        variants = config.variants()
+        self.variant = np.arange(R) // config.seeds  # run i: variant i // seeds, seed seed + i % seeds
+        self.seeds = config.seed + np.arange(R) % config.seeds
+        self.keys = jax.vmap(jax.random.PRNGKey)(jnp.asarray(self.seeds))
+        self.hyper = Hyper.stack(config.search_config(), [variants[v] for v in self.variant])
+        self.host = _Host(R)
+        self.ck_dir = os.path.join(out_dir, "checkpoints")
+        self.met_path, self.rep_path = os.path.join(out_dir, "metrics.jsonl"), os.path.join(out_dir, "repertoire.npz")
+        self.target = config.generations
+        self.gen = self.start_gen = 0
+        self.states = None
+        self.saved = None  # generation of the newest checkpoint written or restored
+        self.chunk_s = []  # [generations, seconds] of each chunk this run took part in
+        self.memory = []  # [generation, host RSS MB, device MB in use] after each chunk
+        self.book_s = 0.0
+        self.e0 = 0
 
-    t_call = time.time()
-    if not resume and config is None:
-        raise InputError("a RunConfig is needed unless resuming")
-    _prepare_dir(out_dir, resume, overwrite)
-    cfg_path = os.path.join(out_dir, "config.json")
-    if resume:
-        config = stored_config(out_dir)
-        if generations is not None:
-            import dataclasses
-            if generations < 0:
-                raise InputError(f"generations must be >= 0, got {generations}")
-            config = dataclasses.replace(config, generations=generations)
-    backend = config.backend or default_backend()
-    ev = make_evaluator(config.robot, config.object, backend, threads=config.threads, interpolation=config.interpolation,
-                        options=config.scene_options())
-    devs = jax.devices() if backend == "mjx" else []  # warp: one device (its FFI calls are not sharded here)
-    R = config.runs
-    scfg = config.search_config()
-    search = make_search(scfg, ev, devices=devs if len(devs) > 1 and R % len(devs) == 0 else None)
-    variants = config.variants()
-    variant = np.arange(R) // config.seeds  # run i: variant i // seeds, seed seed + i % seeds
-    seeds = config.seed + np.arange(R) % config.seeds
-    keys = jax.vmap(jax.random.PRNGKey)(jnp.asarray(seeds))
-    hyper = Hyper.stack(scfg, [variants[v] for v in variant])
-    host = _Host(R)
-    ck_dir = os.path.join(out_dir, "checkpoints")
-    met_path, rep_path = os.path.join(out_dir, "metrics.jsonl"), os.path.join(out_dir, "repertoire.npz")
-    is_mug = ev.scene.obj.has_parts
-
-    def record(gen, genomes, out):
+    def record(self, gen, genomes, out):
         """Bookkeeping of one generation's evaluations (genomes [R, n, G], outcome [R, n])."""
+        host, seeds, variant = self.host, self.seeds, self.variant
         succ = np.asarray(out.success)
         touched = np.asarray(out.touched).sum(axis=1)  # valid episodes whose hand touched the object
         comps = np.asarray(out.components)
         rows = {f: [] for f in repertoire.FIELDS}
         lines = []
-        for i in range(R):
+        for i in range(self.runs):
             s = np.flatnonzero(succ[i])
             n = succ.shape[1]
             host.evaluations[i] += n
@@ -177,138 +170,265 @@ def run(config: RunConfig, out_dir: str, *, resume: bool = False, overwrite: boo
                 rows["energy"].append(np.asarray(out.energy)[i, s].astype(np.float32))
                 rows["style"].append(st.astype(np.int8))
             den = host.evaluations[i] - host.init_evaluations[i]
-            lines.append({"seed": int(seeds[i]), **({"variant": int(variant[i])} if config.vary else {}), "generation": int(gen), "evaluations": int(host.evaluations[i]),
+            lines.append({"seed": int(seeds[i]), **({"variant": int(variant[i])} if self.config.vary else {}),
+                          "generation": int(gen), "evaluations": int(host.evaluations[i]),
                           "successes": int(host.successes[i]), "coverage": float(host.cells[i].sum()) / N_CELLS,
                           "sample_efficiency": float(host.successes[i] - host.init_successes[i]) / den if den else 0.0,
                           "generation_successes": int(len(s)), "generation_sample_efficiency": float(len(s)) / n,
                           "generation_touched": int(touched[i])})
         return rows, lines
 
-    def flush(g0, g1, rows_list, lines_list):
+    def flush(self, g0, g1, rows_list, lines_list):
         rows = {f: [x for r in rows_list for x in r[f]] for f in repertoire.FIELDS}
         if rows["genome"]:
-            repertoire.append_chunk(rep_path, g0, g1, {f: np.concatenate(v) for f, v in rows.items()})
-        with open(met_path, "a") as fh:
+            repertoire.append_chunk(self.rep_path, g0, g1, {f: np.concatenate(v) for f, v in rows.items()})
+        with open(self.met_path, "a") as fh:
             for lines in lines_list:
                 for ln in lines:
                     fh.write(json.dumps(ln) + "\n")
 
-    def save_ckpt(gen, states):
-        checkpoint.save(ck_dir, gen, {"state": states, "host": host.tree()})
+    def save(self):
+        checkpoint.save(self.ck_dir, self.gen, {"state": self.states, "host": self.host.tree()})
+        self.saved = self.gen
 
-    def initial_generation():
+    def _initial_generation(self, pack, i):
         """Generation 0 (its evaluations, records and checkpoint), from the seeds alone."""
-        states, genomes0, out0 = search.init(keys, hyper)
-        rows, lines = record(0, genomes0, out0)
-        flush(0, 0, [rows], [lines])
-        save_ckpt(0, states)
-        return states
+        self.states, genomes0, out0 = pack.init(i, self.keys, self.hyper)
+        rows, lines = self.record(0, genomes0, out0)
+        self.flush(0, 0, [rows], [lines])
+        self.gen = 0
+        self.save()
 
-    start_gen = 0
-    if resume:
-        template_states = _state_template(search, keys, hyper)
-        g, tree = checkpoint.restore_latest(ck_dir, {"state": template_states, "host": host.tree()})
-        # Records after the checkpoint's generation go; with no usable checkpoint (stopped before the
-        # first, or every one unreadable) all of them go, and since a run is a function of its config,
-        # it starts over from generation 0.
-        _truncate_metrics(met_path, -1 if g is None else g)
-        repertoire.truncate(rep_path, -1 if g is None else g)
-        if g is None:
-            print(f"nsmbs: no usable checkpoint in {ck_dir}; starting the run over from generation 0", file=sys.stderr)
-            states = initial_generation()
+    def _check_environment(self):
+        """A note where the ``NSMBS_*`` options differ from those the run started with."""
+        try:
+            with open(os.path.join(self.dir, "config.json")) as fh:
+                then = json.load(fh).get("environment")
+        except (OSError, ValueError):
+            return
+        now = environment()
+        if then is not None and then != now:
+            diff = sorted(k for k in set(then) | set(now) if then.get(k) != now.get(k))
+            print(f"nsmbs: note: {self.dir} started with other NSMBS_* options ({', '.join(f'{k}={then.get(k)} now {now.get(k)}' for k in diff)}); "
+                  f"the run goes on with the current ones", file=sys.stderr)
+
+    def start(self, pack, i, resume: bool):
+        """The state to go on from: the newest checkpoint when resuming, else generation 0 (written)."""
+        if resume:
+            self._check_environment()
+            template = _state_template(pack.searches[i], self.keys, self.hyper)
+            g, tree = checkpoint.restore_latest(self.ck_dir, {"state": template, "host": self.host.tree()})
+            # Records after the checkpoint's generation go; with no usable checkpoint (stopped before the
+            # first, or every one unreadable) all of them go, and since a run is a function of its config,
+            # it starts over from generation 0.
+            _truncate_metrics(self.met_path, -1 if g is None else g)
+            repertoire.truncate(self.rep_path, -1 if g is None else g)
+            if g is None:
+                print(f"nsmbs: no usable checkpoint in {self.ck_dir}; starting the run over from generation 0", file=sys.stderr)
+                self._initial_generation(pack, i)
+            else:
+                self.states = jax.tree.map(jnp.asarray, tree["state"])
+                self.host.load(tree["host"])
+                self.gen = self.saved = g
         else:
-            states = jax.tree.map(jnp.asarray, tree["state"])
-            host.load(tree["host"])
-            start_gen = g
-    else:
-        meta = config.to_dict()
-        meta["backend"] = backend
-        meta["versions"] = _versions()
-        write_json(cfg_path, meta)
-        why = get_robot(config.robot).cannot_grasp.get(config.object)
-        if why:
-            print(f"nsmbs: note: {config.robot} is declared unable to grasp the {config.object} ({why}); "
-                  f"expect no successes", file=sys.stderr)
-        states = initial_generation()
+            c = self.config
+            meta = c.to_dict()
+            meta["backend"] = self.backend
+            meta["versions"] = _versions()
+            meta["environment"] = environment()
+            write_json(os.path.join(self.dir, "config.json"), meta)
+            why = get_robot(c.robot).cannot_grasp.get(c.object)
+            if why:
+                print(f"nsmbs: note: {c.robot} is declared unable to grasp the {c.object} ({why}); "
+                      f"expect no successes", file=sys.stderr)
+            self._initial_generation(pack, i)
+        self.start_gen = self.gen
+        self.e0 = int(self.host.evaluations.sum())
 
-    target = config.generations
-    bar = None
-    if progress and target > start_gen:
-        from tqdm.auto import tqdm
-        bar = tqdm(total=target, initial=start_gen, desc=f"{config.algo} {config.robot}/{config.object}", unit="gen",
-                   dynamic_ncols=True, file=sys.stderr)
-    gen = start_gen
-    chunk = 1 if backend == "native" else min(10, config.checkpoint_every)
-    t0, e0 = time.time(), int(host.evaluations.sum())
-    done_here = 0
-    chunk_s = []  # seconds of each scanned chunk of generations (the first one compiles it)
-    book_s = 0.0  # seconds spent recording and checkpointing
+    def room(self):
+        """Generations this run can take in one chunk: to its target or its next checkpoint."""
+        every = self.config.checkpoint_every
+        return min(self.target - self.gen, every - self.gen % every)
 
-    def plan(stop):
-        """Generations in the next chunk: 0 at the target, on a stop signal or at ``stop_after``."""
-        if gen >= target or stop.flag or (stop_after is not None and done_here >= stop_after):
-            return 0
-        n = min(chunk, target - gen, config.checkpoint_every - gen % config.checkpoint_every)
-        return n if stop_after is None else min(n, stop_after - done_here)
-
-    def keep(g0, g1, ch, out, states):
+    def keep(self, g0, g1, ch, out, states):
         """Records of generations g0 + 1..g1 (one chunk) and the checkpoint that falls on g1."""
+        tb = time.time()
         ch, out = jax.device_get((ch, out))  # one transfer of the chunk, not one per field and seed
         rows_l, lines_l = [], []
         for j in range(g1 - g0):
-            rows, lines = record(g0 + 1 + j, ch[j], jax.tree.map(lambda x: x[j], out))
+            rows, lines = self.record(g0 + 1 + j, ch[j], jax.tree.map(lambda x: x[j], out))
             rows_l.append(rows)
             lines_l.append(lines)
-        flush(g0 + 1, g1, rows_l, lines_l)
-        if g1 % config.checkpoint_every == 0 or g1 == target:
-            save_ckpt(g1, states)
+        self.flush(g0 + 1, g1, rows_l, lines_l)
+        if g1 % self.config.checkpoint_every == 0 or g1 == self.target:
+            self.save()  # (self.states is this chunk's end: the next chunk's result replaces it only later)
+        self.memory.append([int(g1), _rss_mb(), _device_mb()])
+        self.book_s += time.time() - tb
+
+    def finish(self, t_call, t_loop, is_mug, packed_with):
+        if self.gen % self.config.checkpoint_every and self.gen != self.target and self.saved != self.gen:
+            self.save()  # interrupted: keep what was done
+        _append_timing(os.path.join(self.dir, "timing.jsonl"), self.backend, self.runs, self.start_gen, self.gen,
+                       t_call, t_loop, self.chunk_s, int(self.host.evaluations.sum()) - self.e0, self.book_s,
+                       memory=self.memory, packed_with=packed_with)
+        summary = _summary(self.config, self.backend, self.seeds, self.variant, self.host, is_mug, self.gen)
+        write_json(os.path.join(self.dir, "summary.json"), summary)
+        return summary
+
+
+def _rss_mb():
+    """This process's resident memory in MB (Linux ``/proc``; None elsewhere)."""
+    try:
+        with open("/proc/self/statm") as fh:
+            return int(fh.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") / 2**20
+    except (OSError, ValueError, IndexError):
+        return None
+
+
+def _device_mb():
+    """Memory in use on the first JAX device in MB, where the device reports it (GPUs; None on the CPU)."""
+    try:
+        stats = jax.devices()[0].memory_stats()
+    except Exception:
+        return None
+    return stats["bytes_in_use"] / 2**20 if stats and "bytes_in_use" in stats else None
+
+
+def _open(config, out_dir, resume, overwrite, generations):
+    """(config, resume) of a run directory about to run: prepared, with the stored config when resuming."""
+    if not resume and config is None:
+        raise InputError("a RunConfig is needed unless resuming")
+    _prepare_dir(out_dir, resume, overwrite)
+    if resume:
+        config = stored_config(out_dir)
+        if generations is not None:
+            import dataclasses
+            if generations < 0:
+                raise InputError(f"generations must be >= 0, got {generations}")
+            config = dataclasses.replace(config, generations=generations)
+    return config
+
+
+def _pack_key(config: RunConfig, backend: str):
+    """Runs with equal keys share one evaluator: same scene, physics options, backend and threads."""
+    return (config.robot, config.object, backend, config.threads, config.interpolation, config.scene_options())
+
+
+def run(config: RunConfig, out_dir: str, *, resume: bool = False, overwrite: bool = False, progress: bool = True,
+        generations: int | None = None, stop_after: int | None = None) -> dict:
+    """Runs (or resumes) ``config`` in ``out_dir``; returns the summary (also in summary.json).
+
+    ``generations`` overrides the target when resuming; ``stop_after`` stops (with a checkpoint)
+    after that many generations of this call, as an interruption would (for tests).
+    """
+    t_call = time.time()
+    config = _open(config, out_dir, resume, overwrite, generations)
+    return _run_pack([(config, out_dir, resume)], progress=progress, stop_after=stop_after, t_call=t_call)[0]
+
+
+def _run_pack(items, *, progress=True, stop_after=None, t_call=None, deadline=None):
+    """Runs ``items`` ([(config, out_dir, resume)], all of one :func:`_pack_key`) as one pack: every
+    generation the children of all of them are evaluated as one batch. Returns their summaries.
+    ``deadline`` (a ``time.time()``): no chunk starts after it; the runs stop with a checkpoint, as
+    on a stop signal."""
+    from ..evaluate import default_backend, make_evaluator
+    from ..search import make_search
+    from ..search.pack import Pack
+
+    t_call = t_call or time.time()
+    c0 = items[0][0]
+    backend = c0.backend or default_backend()
+    ev = make_evaluator(c0.robot, c0.object, backend, threads=c0.threads, interpolation=c0.interpolation,
+                        options=c0.scene_options())
+    devs = jax.devices() if backend == "mjx" else []  # warp: one device (its FFI calls are not sharded here)
+    searches, folders = [], []
+    for config, d, _ in items:
+        R = config.runs
+        shard = len(items) == 1 and len(devs) > 1 and R % len(devs) == 0
+        searches.append(make_search(config.search_config(), ev, devices=devs if shard else None))
+        folders.append(_RunFolder(config, d, backend))
+    pack = Pack(searches)
+    for i, (f, (_, _, resume)) in enumerate(zip(folders, items)):
+        f.start(pack, i, resume)
+
+    bar = None
+    total, initial = sum(f.target for f in folders), sum(min(f.gen, f.target) for f in folders)
+    if progress and total > initial:
+        from tqdm.auto import tqdm
+        desc = (f"{c0.algo} {c0.robot}/{c0.object}" if len(items) == 1 else
+                f"{len(items)} runs {c0.robot}/{c0.object}")
+        bar = tqdm(total=total, initial=initial, desc=desc, unit="gen", dynamic_ncols=True, file=sys.stderr)
+    chunk = 1 if backend == "native" else 10
+    t0 = time.time()
+    done_here = 0
+
+    def plan(stop):
+        """(members, generations) of the next chunk: the unfinished runs furthest behind, as far as each
+        may go (its target, its next checkpoint); None at the end, on a stop signal or at ``stop_after``."""
+        live = [i for i, f in enumerate(folders) if f.gen < f.target]
+        if not live or stop.flag or (stop_after is not None and done_here >= stop_after):
+            return None
+        if deadline is not None and time.time() >= deadline:
+            return None
+        g = min(folders[i].gen for i in live)
+        idx = tuple(i for i in live if folders[i].gen == g)
+        n = min([chunk] + [folders[i].room() for i in idx])
+        return idx, (n if stop_after is None else min(n, stop_after - done_here))
+
+    def dispatch(p):
+        if p is None:
+            return None
+        idx, n = p
+        return idx, n, time.time(), pack.steps(idx, [folders[i].states for i in idx], n)
 
     with _Stop() as stop:
-        n = plan(stop)
-        pending = (n, time.time(), search.steps(states, n)) if n else None
+        pending = dispatch(plan(stop))
         while pending is not None:
-            n, tc, (states, ch, out) = pending
-            jax.block_until_ready(out)
-            chunk_s.append((n, time.time() - tc))
-            g0 = gen
-            gen += n
+            idx, n, tc, res = pending
+            jax.block_until_ready([r[2] for r in res])
+            dt = time.time() - tc
+            starts = {}
+            for i, (states, _, _) in zip(idx, res):
+                f = folders[i]
+                f.chunk_s.append((n, dt))
+                starts[i] = f.gen
+                f.states, f.gen = states, f.gen + n
             done_here += n
             # With a jitted search the next chunk is dispatched before this one is recorded, so the
             # device runs it while the host writes records and checkpoints (nothing is donated: the
             # state checkpointed below stays valid as the next chunk's input).
-            nxt = plan(stop)
-            pending = (nxt, time.time(), search.steps(states, nxt)) if nxt else None
-            tb = time.time()
+            pending = dispatch(plan(stop))
             try:
-                keep(g0, gen, ch, out, states)
+                for i, (states, ch, out) in zip(idx, res):
+                    folders[i].keep(starts[i], folders[i].gen, ch, out, states)
             except BaseException:
                 if pending is not None:  # never left running: jaxlib 0.10's CPU client can hang at exit
-                    jax.block_until_ready(pending[2])
+                    jax.block_until_ready(pending[3])
                 raise
-            book_s += time.time() - tb
             if bar is not None:
                 el = max(time.time() - t0, 1e-9)
-                bar.set_postfix(evals_s=f"{(host.evaluations.sum() - e0) / el:.1f}", successes=int(host.successes.sum()))
-                bar.update(n)
-        if gen % config.checkpoint_every and gen != target:
-            save_ckpt(gen, states)  # interrupted: keep what was done
+                evals = sum(int(f.host.evaluations.sum()) - f.e0 for f in folders)
+                bar.set_postfix(evals_s=f"{evals / el:.1f}", successes=sum(int(f.host.successes.sum()) for f in folders))
+                bar.update(n * len(idx))
     if bar is not None:
         bar.close()
-    _append_timing(os.path.join(out_dir, "timing.jsonl"), backend, R, start_gen, gen, t_call, t0, chunk_s,
-                   int(host.evaluations.sum()) - e0, book_s)
-    summary = _summary(config, backend, seeds, variant, host, is_mug, gen)
-    write_json(os.path.join(out_dir, "summary.json"), summary)
-    return summary
+    is_mug = ev.scene.obj.has_parts
+    names = [os.path.basename(os.path.normpath(f.dir)) for f in folders]
+    return [f.finish(t_call, t0, is_mug, [m for m in names if m != names[i]] if len(folders) > 1 else None)
+            for i, f in enumerate(folders)]
 
 
-def _append_timing(path, backend, runs, g0, g1, t_call, t_loop, chunk_s, evaluations, bookkeeping_s):
+def _append_timing(path, backend, runs, g0, g1, t_call, t_loop, chunk_s, evaluations, bookkeeping_s, memory=None,
+                   packed_with=None):
     """One line of timing.jsonl: ``startup_s`` (evaluator, compiles, generation 0 or the restore),
     ``search_s`` (generations g0..g1, checkpoints and records included), ``steady_s_per_generation``
     (the scanned chunks after the first, which compiled the scan; None with a single chunk; from a
     chunk's dispatch to its end, so with a jitted search it includes any wait for the host's
     bookkeeping of the chunk before), ``bookkeeping_s`` (records and checkpoints, which a jitted
     search overlaps with the next chunk), ``chunk_seconds`` ([generations, seconds] of each chunk, to
-    show whether a generation's cost changes as the run goes on)."""
+    show whether a generation's cost changes as the run goes on), ``memory`` ([generation, host RSS
+    MB, device MB in use or None] after each chunk: a long run's soak record), ``packed_with`` (the
+    run folders whose children were evaluated in the same batches, or None for a run alone)."""
     now = time.time()
     later = chunk_s[1:]
     steady = sum(s for _, s in later) / sum(n for n, _ in later) if later else None
@@ -317,7 +437,8 @@ def _append_timing(path, backend, runs, g0, g1, t_call, t_loop, chunk_s, evaluat
             "search_s": now - t_loop, "evaluations": int(evaluations),
             "evaluations_per_s": evaluations / (now - t_loop) if now > t_loop and evaluations else None,
             "steady_s_per_generation": steady, "bookkeeping_s": bookkeeping_s,
-            "chunk_seconds": [[int(n), s] for n, s in chunk_s]}
+            "chunk_seconds": [[int(n), s] for n, s in chunk_s], "memory": memory or [],
+            "packed_with": packed_with}
     with open(path, "a") as fh:
         fh.write(json.dumps(line) + "\n")
 
@@ -378,15 +499,28 @@ def _state_template(search, keys, hyper):
     return jax.eval_shape(jax.vmap(search.algo.init), keys, S((R, mu, G), f), out, hyper)
 
 
-def sweep(configs, out_dir: str, *, overwrite: bool = False, progress: bool = True) -> list[dict]:
-    """Runs several configurations, each in ``out_dir/<robot>-<object>-<algo>``; returns the summaries.
+def sweep(configs, out_dir: str, *, overwrite: bool = False, progress: bool = True, pack: bool = True,
+          deadline: float | None = None, stop_after: int | None = None) -> list[dict]:
+    """Runs several configurations, each in ``out_dir/<robot>-<object>-<algo>``; returns the summaries
+    in the order of ``configs``.
 
-    Seeds of one configuration already run together (the runs axis of the search). A directory that
-    already holds the configuration's run is continued, up to the configuration's generations if
-    that is more than the run's (the stored backend and threads are kept); one that holds a run of
-    another configuration is an error, before anything runs, unless ``overwrite``."""
+    ``pack``: configurations that share a scene, physics options, backend and threads run as one pack
+    (:mod:`nsmbs_jax.search.pack`): every generation the children of all of them are evaluated as one
+    batch, each keeping its own algorithm, state and run directory, with the records it has when run
+    alone. Without it they run one after another.
+
+    A directory that already holds the configuration's run is continued, up to the configuration's
+    generations if that is more than the run's (the stored backend and threads are kept); one that
+    holds a run of another configuration, or anything else, is an error before anything runs, unless
+    ``overwrite``.
+
+    ``deadline`` (a ``time.time()``): no chunk of generations starts after it; every run stops with a
+    checkpoint (its summary says ``complete: false``) and a later sweep continues it; a pack that had
+    not started by then is not started, and its runs' summaries are None. ``stop_after`` stops each
+    pack after that many generations of this call, as an interruption would (for tests)."""
+    from ..evaluate import default_backend
     os.makedirs(out_dir, exist_ok=True)
-    plans = []
+    plans, seen = [], set()
     for c in configs:
         d = os.path.join(out_dir, f"{c.robot}-{c.object}-{c.algo}")
         resume = os.path.isfile(os.path.join(d, "config.json")) and not overwrite
@@ -398,9 +532,28 @@ def sweep(configs, out_dir: str, *, overwrite: bool = False, progress: bool = Tr
                 raise InputError(f"{d} holds a run of another configuration ({', '.join(differ)} differ): "
                                  f"pass overwrite (--overwrite) to replace it, or use another output folder")
             more = c.generations if c.generations > stored.generations else None
+        elif os.path.exists(d) and os.listdir(d) and not overwrite:
+            raise InputError(f"run directory {d} exists and is not empty: use --resume to continue it or --overwrite to replace it")
+        if d in seen:
+            raise InputError(f"two configurations would share the run folder {d}: give them different robots, "
+                             f"objects or algorithms, or sweep them into different output folders")
+        seen.add(d)
         plans.append((c, d, resume, more))
-    return [run(c, d, resume=resume, overwrite=overwrite, progress=progress, generations=more)
-            for c, d, resume, more in plans]
+    t_call = time.time()
+    items = [(_open(c, d, resume, overwrite, more), d, resume) for c, d, resume, more in plans]
+    groups = {}
+    for j, (c, d, resume) in enumerate(items):
+        key = _pack_key(c, c.backend or default_backend()) if pack else j
+        groups.setdefault(key, []).append(j)
+    summaries = [None] * len(items)
+    for members in groups.values():
+        if deadline is not None and time.time() >= deadline:
+            break  # a pack not started before the deadline has no summary (None)
+        for j, s in zip(members, _run_pack([items[j] for j in members], progress=progress, t_call=t_call,
+                                           deadline=deadline, stop_after=stop_after)):
+            summaries[j] = s
+        t_call = time.time()
+    return summaries
 
 
 def stored_config(d: str) -> RunConfig:
