@@ -51,8 +51,8 @@ def _parser():
     r.add_argument("--seeds", type=int, default=None, help="instead of each experiment's paper seeds")
     r.add_argument("--quick", action="store_true", help=f"smoke sizes: {QUICK}")
     r.add_argument("--background", action="store_true", help="start as a background process and return")
-    r.add_argument("--stop-after", type=int, default=None,
-                   help="stop each sweep after this many generations of the call, as a window's end would (for tests)")
+    r.add_argument("--at-most", type=int, default=None, metavar="N",
+                   help="run each sweep at most N generations in this call (a window measured in generations)")
     s = sub.add_parser("status", help="each run's generations against its target")
     s.add_argument("--out", required=True)
     k = sub.add_parser("pack", help="the run folders, newest checkpoint only, in parts of at most --part-mb MiB")
@@ -107,7 +107,7 @@ def run(a):
         print(f"campaign: {e} ({spec['section']}), {len(spec['cells'])} conditions", flush=True)
         try:
             summaries = sweep(configs(args, spec["cells"]), os.path.join(a.out, e), deadline=deadline,
-                              stop_after=a.stop_after)
+                              at_most=a.at_most)
         except InputError as exc:
             fail(str(exc))
         complete = sum(s is not None and s["complete"] for s in summaries)

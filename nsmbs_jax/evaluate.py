@@ -90,6 +90,11 @@ class Evaluator:
     def genome_size(self) -> int:
         return self.scene.genome_size
 
+    @property
+    def jittable(self) -> bool:
+        """Whether :meth:`pure` is there: a search then evaluates inside its own ``jit`` (MJX, Warp)."""
+        return self.backend in JITTABLE
+
     def check(self, genomes) -> np.ndarray:
         g = np.asarray(genomes, dtype=np.float64)
         if g.ndim != 2 or g.shape[1] != self.genome_size:

@@ -137,6 +137,30 @@ def _yaw_quat(q, yaw):
     return np.array([c * w - s * z, c * x - s * y, c * y + s * x, c * z + s * w])
 
 
+def _moved(scene, qpos, trials: Trials, i: int) -> np.ndarray:
+    """``qpos`` with the object moved and turned as trial ``i`` says (unchanged, bit for bit, by a zero move)."""
+    q = np.array(qpos, np.float64)
+    a = scene.object_qpos_adr
+    if trials.dxy[i].any() or trials.dyaw[i] != 0:
+        q[a:a + 2] += trials.dxy[i]
+        q[a + 3:a + 7] = _yaw_quat(q[a + 3:a + 7].copy(), trials.dyaw[i])
+    return q
+
+
+def _trial_controls(ev, genomes, trials: Trials):
+    """Per-step controls ``[n T, N, nu]`` and grasp steps ``[n T]`` of ``n`` checked genomes under every
+    trial (entry-major: episode ``e * T + t`` is entry e under trial t), each trial's offset added to
+    the arm joints' targets within their ranges (no offset: the evaluator's own controls)."""
+    T = len(trials.dyaw)
+    ctrl, tg = ev.controls(genomes)
+    ctrl, tg = np.repeat(np.asarray(ctrl), T, axis=0), np.repeat(np.asarray(tg), T, axis=0)
+    if trials.target.any():
+        s = ev.scene
+        off = np.tile(trials.target, (len(genomes), 1))[:, None, :]
+        ctrl[:, :, s.arm_act] = np.clip(ctrl[:, :, s.arm_act] + off, s.arm_lower, s.arm_upper)
+    return ctrl, tg
+
+
 class TrialRunner:
     """Runs perturbed copies of episodes on a native :class:`~nsmbs_jax.evaluate.Evaluator`."""
 
@@ -152,12 +176,9 @@ class TrialRunner:
         d = mujoco.MjData(nat.model)
         spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
         self.init = np.empty((self.T, nat.initial_state.size))
-        a = s.object_qpos_adr
         for i in range(self.T):
             mujoco.mj_resetDataKeyframe(nat.model, d, s.start_key)
-            if trials.dxy[i].any() or trials.dyaw[i] != 0:
-                d.qpos[a:a + 2] += trials.dxy[i]
-                d.qpos[a + 3:a + 7] = _yaw_quat(d.qpos[a + 3:a + 7].copy(), trials.dyaw[i])
+            d.qpos[:] = _moved(s, d.qpos, trials, i)
             mujoco.mj_getState(nat.model, d, self.init[i], spec)
         self.base = dict(geom_friction=m.geom_friction.copy(), pair_friction=m.pair_friction.copy(),
                          body_mass=m.body_mass.copy(), body_inertia=m.body_inertia.copy(),
@@ -186,20 +207,65 @@ class TrialRunner:
         the n x T episodes, entry-major: episode ``e * T + t`` is entry e under trial t)."""
         ev, T = self.ev, self.T
         g = ev.check(genomes)
-        ctrl, tg = ev.controls(g)
-        ctrl, tg = np.repeat(np.asarray(ctrl), T, axis=0), np.repeat(np.asarray(tg), T, axis=0)
-        if self.t.target.any():
-            s = ev.scene
-            off = np.tile(self.t.target, (len(g), 1))[:, None, :]
-            ctrl[:, :, s.arm_act] = np.clip(ctrl[:, :, s.arm_act] + off, s.arm_lower, s.arm_upper)
+        ctrl, tg = _trial_controls(ev, g, self.t)
         init = np.tile(self.init, (len(g), 1))
         out = ev.native_outcome(ctrl, tg, init=init, setup=self.setup)
         return np.asarray(out.success).reshape(len(g), T), out
 
 
+class WarpTrialRunner:
+    """Runs perturbed copies of episodes on a ``warp`` :class:`~nsmbs_jax.evaluate.Evaluator`: ``entries``
+    genomes x ``T`` trials a call, one batch of worlds that each start from their trial's object pose
+    and run on their trial's friction and force caps (MuJoCo Warp's per-world model fields,
+    :func:`~nsmbs_jax.rollout.warp_episode.make_world_rollout`). The object's mass is not among them:
+    its derived constants are the model's (MuJoCo's ``mj_setConst``), so a mass range runs on the
+    native backend."""
+
+    def __init__(self, ev, trials: Trials, entries: int = 16):
+        if ev.backend != "warp":
+            raise InputError("WarpTrialRunner runs on the warp backend")
+        if (trials.mass != 1).any():
+            raise InputError("a mass perturbation runs on the native backend (--backend native): MuJoCo Warp "
+                             "keeps the constants derived from the masses at the model's compile")
+        from .rollout import sensors
+        from .rollout.warp_episode import make_world_rollout
+        from .rollout.warp_options import warp_model
+        self.ev, self.t, self.T, self.entries = ev, trials, len(trials.dyaw), int(entries)
+        s = ev.scene
+        m = warp_model(sensors.sensor_model(s))
+        B = self.entries * self.T
+        q0 = np.stack([_moved(s, s.initial_qpos(), trials, i) for i in range(self.T)])
+        f = trials.friction
+        fields = {"geom_friction": m.geom_friction[None] * f[:, None, :],
+                  "actuator_forcerange": m.actuator_forcerange[None] * trials.actuator[:, :, None]}
+        if m.npair:
+            fields["pair_friction"] = m.pair_friction[None] * f[:, None][:, :, [0, 0, 1, 2, 2]]
+        tile = lambda x: np.tile(x, (self.entries,) + (1,) * (x.ndim - 1))  # world e * T + t: trial t
+        steps = s.n_steps + s.n_hold  # an episode's control steps (its time and the extra hold second)
+        self.rollout = jax.jit(make_world_rollout(s, B, steps, s.contact_budget, tile(q0),
+                                                  {k: tile(v) for k, v in fields.items()}))
+
+    def outcomes(self, genomes):
+        """As :meth:`TrialRunner.outcomes`: success ``[n, T]`` and the Outcome of the n x T episodes."""
+        ev, T, E = self.ev, self.T, self.entries
+        g = ev.check(genomes)
+        succ, outs = [], []
+        for i in range(0, len(g), E):
+            part = g[i:i + E]
+            pad = E - len(part)
+            full = np.concatenate([part, np.repeat(part[:1], pad, 0)]) if pad else part
+            ctrl, tg = _trial_controls(ev, full, self.t)
+            rec = self.rollout(jax.numpy.asarray(ctrl, jax.numpy.float32))
+            out = ev._in_chunks(ev._outcome, rec, np.asarray(tg))
+            out = jax.tree.map(lambda x: np.asarray(x)[:len(part) * T], out)
+            succ.append(out.success.reshape(len(part), T))
+            outs.append(out)
+        return np.concatenate(succ), jax.tree.map(lambda *x: np.concatenate(x), *outs)
+
+
 def robustness(run_dir, trials: int = 32, seed: int = 0, sample: int | None = None,
                perturbation: Perturbation = Perturbation(), preset: str | None = None, threads: int | None = None,
-               batch: int = 512, progress: bool = True) -> dict:
+               batch: int = 512, progress: bool = True, backend: str | None = None) -> dict:
     """Scores every repertoire entry of ``run_dir`` (or ``sample`` of them, drawn with ``seed``) by the
     share of ``trials`` perturbed re-runs that succeed, on the native backend with the run's physics
     options. Writes ``robustness.npz`` (``index`` [n] int64 rows of the repertoire, ``successes`` [n]
@@ -207,7 +273,11 @@ def robustness(run_dir, trials: int = 32, seed: int = 0, sample: int | None = No
     ``trial_dyaw`` [trials], ``trial_friction`` [trials, 3], ``trial_mass`` [trials],
     ``trial_actuator`` [trials, nu], ``trial_target`` [trials, n_dof]) and ``robustness.json`` (the
     settings, the mean, the share at or above 0.5 and 0.8, and per mug style); returns the summary.
-    Deterministic for a given seed. Episodes run ``batch`` at a time."""
+    Deterministic for a given seed on the CPU. Episodes run ``batch`` at a time.
+
+    ``backend``: ``native`` (MuJoCo's C rollouts on host threads, every perturbation) or ``warp``
+    (:class:`WarpTrialRunner`: per-world model fields on a GPU; no mass range); default ``warp``
+    where :func:`~nsmbs_jax.evaluate.default_backend` is, else ``native``."""
     from .evaluate import make_evaluator
     from .outcome import STYLES
     from .runs.folder import run_config, run_repertoire, scene_options
@@ -217,6 +287,13 @@ def robustness(run_dir, trials: int = 32, seed: int = 0, sample: int | None = No
         raise InputError(f"--sample must be >= 1, got {sample}")
     if batch < 1:
         raise InputError(f"batch must be >= 1, got {batch}")
+    from .evaluate import default_backend
+    backend = backend or ("warp" if default_backend() == "warp" else "native")
+    if backend not in ("native", "warp"):
+        raise InputError(f"robustness trials run on the native or the warp backend, not '{backend}'")
+    if backend == "warp" and perturbation.mass:
+        raise InputError("a mass perturbation runs on the native backend (--backend native): MuJoCo Warp keeps "
+                         "the constants derived from the masses at the model's compile")
     cfg = run_config(run_dir)
     rep = run_repertoire(run_dir)
     n_all = len(rep["genome"])
@@ -226,11 +303,11 @@ def robustness(run_dir, trials: int = 32, seed: int = 0, sample: int | None = No
         index = np.sort(np.asarray(jax.random.choice(k_sample, n_all, (sample,), replace=False)))
     else:
         index = np.arange(n_all)
-    ev = make_evaluator(cfg["robot"], cfg["object"], "native", threads=threads or cfg.get("threads"),
+    ev = make_evaluator(cfg["robot"], cfg["object"], backend, threads=threads or cfg.get("threads"),
                         interpolation=cfg.get("interpolation", "cubic"), options=scene_options(cfg))
     draws = draw(k_draw, perturbation, trials, ev.scene.model.nu, ev.scene.n_dof)
-    runner = TrialRunner(ev, draws)
     per = max(1, batch // trials)  # entries a batch
+    runner = TrialRunner(ev, draws) if backend == "native" else WarpTrialRunner(ev, draws, entries=min(per, len(index)))
     wins = np.zeros((len(index), trials), bool)
     t0 = time.perf_counter()
     bar = None
@@ -252,7 +329,7 @@ def robustness(run_dir, trials: int = 32, seed: int = 0, sample: int | None = No
                 trial_actuator=draws.actuator, trial_target=draws.target)
     styles = rep["style"][index]
     by_style = {STYLES[k]: float(score[styles == k].mean()) for k in np.unique(styles) if k > 0} if len(index) else {}
-    summary = dict(robot=cfg["robot"], object=cfg["object"], trials=trials, seed=seed, sample=sample,
+    summary = dict(robot=cfg["robot"], object=cfg["object"], backend=backend, trials=trials, seed=seed, sample=sample,
                    preset=preset, perturbation=dataclasses.asdict(perturbation), entries=int(len(index)),
                    repertoire=int(n_all), mean=float(score.mean()) if len(index) else None,
                    share_at_least_0_5=float((score >= 0.5).mean()) if len(index) else None,

@@ -307,7 +307,7 @@ def test_campaign_window_travels_in_parts_and_continues_exactly(tmp_path):
     base = ["--experiments", "multi_robot", "--quick", "--backend", "native", "--threads", "2"]
     r = _campaign("run", "--out", tmp_path / "whole", *base)
     assert r.returncode == 0, r.stderr[-2000:]
-    r = _campaign("run", "--out", tmp_path / "window", *base, "--stop-after", 1)
+    r = _campaign("run", "--out", tmp_path / "window", *base, "--at-most", 1)
     assert r.returncode == 0, r.stderr[-2000:]
     st = _campaign("status", "--out", tmp_path / "window").stdout
     assert st.count("multi_robot") == 3 and "done" not in st, st

@@ -186,3 +186,44 @@ def test_transfer_comparison_ranks_the_objects(tmp_path):
     assert compare({"mug": 0.5, "pin": 0.1})["rho"] is None
     assert main([str(tmp_path)]) == 0  # no run folders: a table saying so, no rho
     assert "not computed" in open(tmp_path / "robustness_vs_transfer.md").read()
+
+
+def _trials(ev, **rows):
+    """Hand-made trials: the identity, with the given rows (each a list, one entry a trial)."""
+    T = len(next(iter(rows.values())))
+    t = draw(jax.random.PRNGKey(0), Perturbation.none(), T, ev.scene.model.nu, ev.scene.n_dof)
+    return dataclasses.replace(t, **{k: np.asarray(v, np.float64) for k, v in rows.items()})
+
+
+@pytest.mark.slow
+@pytest.mark.timeout(900)
+def test_warp_trials_are_per_world_and_agree_with_native():
+    """On Warp's CPU device: with no perturbation a world's record is the plain warp rollout's, bit for
+    bit; worlds of one batch each take their own trial (the identity grasps, a slippery object and a
+    moved object do not), as the native trials do."""
+    pytest.importorskip("warp", reason="the warp backend needs warp-lang (in the test extra)")
+    from nsmbs_jax.robustness import WarpTrialRunner
+    from nsmbs_jax.rollout import warp_backend
+    ev = evaluator("kuka_iiwa14", "cube", "warp")
+    g = pair("kuka_iiwa14/cube")
+    none = draw(jax.random.PRNGKey(1), Perturbation.none(), 2, ev.scene.model.nu, ev.scene.n_dof)
+    runner = WarpTrialRunner(ev, none, entries=2)
+    wins, out = runner.outcomes(g)
+    assert wins.tolist() == [[True] * 2, [False] * 2]
+    ctrl, _ = ev.controls(np.repeat(g, 2, axis=0))
+    a = runner.rollout(jax.numpy.asarray(ctrl))
+    b = jax.jit(warp_backend.make_batch_rollout(ev.scene, 4))(jax.numpy.asarray(ctrl))
+    for (path, x), y in zip(jax.tree_util.tree_leaves_with_path(a), jax.tree.leaves(b)):
+        np.testing.assert_array_equal(np.asarray(x), np.asarray(y), err_msg=str(path))
+    t = _trials(ev, friction=[[1, 1, 1], [0.05, 1, 1], [1, 1, 1]], dxy=[[0, 0], [0, 0], [0, 0.08]])
+    w_warp, _ = WarpTrialRunner(ev, t, entries=1).outcomes(g[:1])
+    w_nat, _ = TrialRunner(evaluator("kuka_iiwa14", "cube", "native"), t).outcomes(g[:1])
+    assert w_nat.tolist() == [[True, False, False]]
+    assert w_warp.tolist() == w_nat.tolist()
+
+
+def test_warp_trials_refuse_a_mass_range(tmp_path):
+    with pytest.raises(InputError, match="mass perturbation runs on the native backend"):
+        rb.robustness(str(tmp_path), perturbation=PRESETS["wide"], backend="warp", progress=False)
+    with pytest.raises(InputError, match="native or the warp backend, not 'mjx'"):
+        rb.robustness(str(tmp_path), backend="mjx", progress=False)

@@ -118,7 +118,7 @@ def test_generation_touched_counts_each_seeds_touching_episodes(tmp_path):
 
 def test_interrupt_then_resume_is_exact(reference, tmp_path):
     d = str(tmp_path / "run")
-    run(small(), d, progress=False, stop_after=1)  # as Ctrl-C after one generation
+    run(small(), d, progress=False, at_most=1)  # as Ctrl-C after one generation
     assert not json.load(open(os.path.join(d, "summary.json")))["complete"]
     run(None, d, resume=True, progress=False)
     same(contents(reference), contents(d))
@@ -128,7 +128,7 @@ def test_interrupt_then_resume_is_exact(reference, tmp_path):
 
 def test_kill_between_checkpoints_then_resume_is_exact(reference, tmp_path):
     d = str(tmp_path / "run")
-    run(small(), d, progress=False, stop_after=3)
+    run(small(), d, progress=False, at_most=3)
     shutil.rmtree(os.path.join(d, "checkpoints", "0000003"))  # as kill -9: gen 3 written, never checkpointed
     s = run(None, d, resume=True, progress=False)
     assert s["complete"] and s["generations"] == 4
@@ -138,7 +138,7 @@ def test_kill_between_checkpoints_then_resume_is_exact(reference, tmp_path):
 def test_killed_before_first_checkpoint_starts_over(reference, tmp_path, capsys):
     """kill -9 during the initial evaluation: config.json and some records exist, no checkpoint."""
     d = str(tmp_path / "run")
-    run(small(), d, progress=False, stop_after=2)
+    run(small(), d, progress=False, at_most=2)
     shutil.rmtree(os.path.join(d, "checkpoints"))
     with open(os.path.join(d, "metrics.jsonl"), "a") as fh:
         fh.write('{"seed": 0, "genera')  # a torn line as well
@@ -184,7 +184,7 @@ def test_sweep_extends_a_shorter_run_and_refuses_another_config(reference, tmp_p
 
 def test_corrupt_checkpoint_falls_back(reference, tmp_path, capsys):
     d = str(tmp_path / "run")
-    run(small(), d, progress=False, stop_after=3)
+    run(small(), d, progress=False, at_most=3)
     ck = os.path.join(d, "checkpoints", "0000003")
     for root, _, files in os.walk(ck):
         for f in files:
@@ -213,7 +213,7 @@ def test_mjx_resume_is_exact(tmp_path):
     cfg = small("mjx", seeds=1, generations=2, checkpoint_every=1, object="sphere",
                 search=SearchConfig(mu=6, lam=3, k=2, archive_size=20, archive_add=1))
     run(cfg, a, progress=False)
-    run(cfg, b, progress=False, stop_after=1)
+    run(cfg, b, progress=False, at_most=1)
     s = run(None, b, resume=True, progress=False)
     assert s["complete"] and s["backend"] == "mjx"
     same(contents(a), contents(b))
@@ -493,12 +493,17 @@ def test_a_packed_sweep_refuses_a_folder_with_other_contents_before_anything_run
     assert (tmp_path / "s" / "kuka_iiwa14-gamepad-ns" / "notes.txt").read_text() == "mine"
 
 
-def test_backend_options_from_the_environment_are_recorded(reference, tmp_path, monkeypatch, capsys):
+def test_backend_options_from_the_environment_are_recorded_and_restored(reference, tmp_path, monkeypatch, capsys):
+    """config.json records the NSMBS_* options; a resume sets the recorded ones this process lacks and
+    names those it has with other values (they stay: a debugging override)."""
     cfg = json.load(open(os.path.join(reference, "config.json")))
     assert "environment" in cfg and all(k.startswith("NSMBS_") for k in cfg["environment"])
     d = str(tmp_path / "run")
     shutil.copytree(reference, d)
+    cfg["environment"] = {"NSMBS_WARP_GRAPH_STEPS": "4"}
+    json.dump(cfg, open(os.path.join(d, "config.json"), "w"))
+    monkeypatch.delenv("NSMBS_WARP_GRAPH_STEPS", raising=False)
     monkeypatch.setenv("NSMBS_WARP_BOX_BOX", "gjk")
     run(None, d, resume=True, progress=False)
-    err = capsys.readouterr().err
-    assert "started with other NSMBS_* options (NSMBS_WARP_BOX_BOX=None now gjk)" in err
+    assert os.environ["NSMBS_WARP_GRAPH_STEPS"] == "4"
+    assert "started with other NSMBS_* options (NSMBS_WARP_BOX_BOX=None now gjk)" in capsys.readouterr().err

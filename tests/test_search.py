@@ -156,7 +156,7 @@ class Synthetic:
     """No physics. Genes 0-1 place a "hand"; touching needs it inside a ring band; success needs a
     touch plus genes 2-3 inside a small box: a sparse success region reached by stepping stones."""
 
-    backend = "mjx"  # pure: runs inside the search's jit
+    jittable = True  # pure: runs inside the search's jit
     genome_size = 8
 
     def pure(self, g):

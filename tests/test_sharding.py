@@ -5,6 +5,8 @@ import sys
 
 import pytest
 
+pytestmark = pytest.mark.slow  # runs on several simulated devices: the whole suite, not the fast lane
+
 CHILD = r"""
 import os, sys
 sys.path.insert(0, os.path.join(os.getcwd(), "tests"))
@@ -12,7 +14,6 @@ import jax, jax.numpy as jnp, numpy as np
 from nsmbs_jax.search import SearchConfig, make_search
 from test_search import Synthetic
 
-pytestmark = pytest.mark.slow  # runs on several simulated devices: the whole suite, not the fast lane
 assert len(jax.devices()) == 4, jax.devices()
 cfg = SearchConfig(algo=sys.argv[1], mu=20, lam=10, k=5, archive_size=100, archive_add=5, me_cells=50, sigma=0.05)
 keys = jax.vmap(jax.random.PRNGKey)(jnp.arange(8))

@@ -138,9 +138,10 @@ class _Episodes:
     device of the first call (an FFI call runs on the device XLA picked). ``model`` is the scene's device
     sensor model (made here if not given)."""
 
-    def __init__(self, scene, nworld: int, nstep: int, contacts: int, model=None):
+    def __init__(self, scene, nworld: int, nstep: int, contacts: int, model=None, q0=None, fields=None):
         self.scene, self.B, self.N, self.contacts = scene, nworld, nstep, contacts
         self.m = model if model is not None else warp_model(sensors.sensor_model(scene))  # as the step rollout runs it
+        self.world_q0, self.world_fields = q0, fields or {}
         self.ready = False
 
     def make(self):
@@ -152,7 +153,11 @@ class _Episodes:
         for k, v in opt_overrides().items():
             setattr(mw.opt, k, v)
         self.d = mjw.make_data(m, nworld=B, naconmax=self.contacts * B, njmax=constraint_budget(m, self.contacts))
-        self.q0 = wp.array(np.tile(self.scene.initial_qpos(), (B, 1)).astype(np.float32))
+        q0 = self.world_q0 if self.world_q0 is not None else np.tile(self.scene.initial_qpos(), (B, 1))
+        self.q0 = wp.array(np.asarray(q0, np.float32))
+        for name, values in self.world_fields.items():  # MuJoCo Warp reads field[world % len(field)]
+            old = getattr(mw, name)
+            setattr(mw, name, wp.array(np.asarray(values, np.float32), dtype=old.dtype))
         self.u = wp.zeros((B, N, m.nu), dtype=float)
         self.rows = wp.zeros((B, N, m.nsensordata), dtype=float)
         self.bad = wp.zeros((B, N), dtype=int)
@@ -234,13 +239,16 @@ class _Streams:
     100 small kernels, each too short to fill the card, so the parts' chains can run side by side. The
     parts share nothing that a step writes, so their records are each world's records as one part would
     give them (on Warp's CPU device, where the parts' chunks of steps run in turn, bit for bit:
-    ``tests/test_warp_backend.py``). ``k = 1`` runs the one part on the call's stream."""
+    ``tests/test_warp_backend.py``). ``k = 1`` runs the one part on the call's stream. ``q0`` and
+    ``fields``: per-world start positions and model fields (:func:`make_world_rollout`), cut with the worlds."""
 
-    def __init__(self, scene, nworld: int, nstep: int, contacts: int, k: int):
+    def __init__(self, scene, nworld: int, nstep: int, contacts: int, k: int, q0=None, fields=None):
         m = warp_model(sensors.sensor_model(scene))
         split = split_worlds(nworld, k)
         self.los = [lo for lo, _ in split]
-        self.parts = [_Episodes(scene, n, nstep, contacts, model=m) for _, n in split]
+        cut = lambda x, lo, n: None if x is None else x[lo:lo + n]  # a part's worlds of per-world values
+        self.parts = [_Episodes(scene, n, nstep, contacts, model=m, q0=cut(q0, lo, n),
+                                fields={f: cut(v, lo, n) for f, v in (fields or {}).items()}) for lo, n in split]
         self.m = m
         self.streams = None
         self.lock = threading.Lock()
@@ -260,11 +268,38 @@ class _Streams:
                          for p, lo in zip(self.parts, self.los)], self.streams)
 
 
+#: model fields a world of :func:`make_world_rollout` may have its own value of, with their per-world shapes
+WORLD_FIELDS = {"geom_friction": ("ngeom", 3), "pair_friction": ("npair", 5), "actuator_forcerange": ("nu", 2)}
+
+
+def make_world_rollout(scene, nworld: int, nstep: int, contacts: int, q0, fields: dict):
+    """:func:`make_episode_rollout` of worlds that differ: world ``w`` starts from joint positions
+    ``q0[w]`` (``[nworld, nq]``) and runs on its own ``fields[name][w]`` for each named model field
+    (one of :data:`WORLD_FIELDS`, ``[nworld, ...]``), MuJoCo Warp's per-world model fields. The other
+    fields, and everything derived from the model at its compile, are the scene's."""
+    from ..errors import InputError
+    m = warp_model(sensors.sensor_model(scene))
+    q0 = np.asarray(q0)
+    if q0.shape != (nworld, m.nq):
+        raise InputError(f"q0 must have shape [{nworld}, {m.nq}], got {list(q0.shape)}")
+    for name, v in fields.items():
+        if name not in WORLD_FIELDS:
+            raise InputError(f"{name} is not a per-world field here (known: {', '.join(WORLD_FIELDS)})")
+        size, width = WORLD_FIELDS[name]
+        if np.shape(v) != (nworld, getattr(m, size), width):
+            raise InputError(f"{name} must have shape [{nworld}, {getattr(m, size)}, {width}], got {list(np.shape(v))}")
+    return _rollout_of(scene, _Streams(scene, nworld, nstep, contacts, 1, q0=q0, fields=fields), nworld, nstep)
+
+
 def make_episode_rollout(scene, nworld: int, nstep: int, contacts: int, streams: int = 1):
     """Returns ``rollout(ctrl [nworld, nstep, nu]) -> Record [nworld, nstep, ...]`` (jittable): the
     whole episode in one FFI call (see the module's docstring), its worlds in ``streams`` parts
     (:class:`_Streams`)."""
-    runner = _Streams(scene, nworld, nstep, contacts, streams)
+    return _rollout_of(scene, _Streams(scene, nworld, nstep, contacts, streams), nworld, nstep)
+
+
+def _rollout_of(scene, runner, nworld: int, nstep: int):
+    """The jittable rollout of ``runner`` (a callable ``(ctrl, rows, bad)`` on Warp arrays with a model ``m``)."""
     m = runner.m
 
     def episodes(ctrl: wp.array3d(dtype=float), rows: wp.array3d(dtype=float), bad: wp.array2d(dtype=int)):

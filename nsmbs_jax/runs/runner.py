@@ -27,7 +27,10 @@ from ..scenes import get_robot
 from . import checkpoint, repertoire
 from ..search.hyper import Hyper
 from .config import RunConfig
+from ..outcome import COMPONENT_SLICES
 from .metrics import N_CELLS, aggregate, quaternion_cell, summarize_seed
+
+B3, B4 = (slice(*COMPONENT_SLICES[2]), slice(*COMPONENT_SLICES[3]))  # the descriptor's gripper position and orientation
 
 
 def _versions():
@@ -155,14 +158,14 @@ class _RunFolder:
                 host.init_evaluations[i] = n
                 host.init_successes[i] = len(s)
             if len(s):
-                b4 = comps[i, s, 10:14]
+                b4 = comps[i, s, B4]
                 host.cells[i, quaternion_cell(b4)] = True
                 if host.first[i] < 0:
                     host.first[i] = gen
                 st = np.asarray(out.style)[i, s]
                 np.add.at(host.styles[i], st, 1)
                 rows["genome"].append(np.asarray(genomes)[i, s].astype(np.float32))
-                rows["b3"].append(comps[i, s, 7:10].astype(np.float32))
+                rows["b3"].append(comps[i, s, B3].astype(np.float32))
                 rows["b4"].append(b4.astype(np.float32))
                 rows["seed"].append(np.full(len(s), seeds[i], np.int32))
                 rows["variant"].append(np.full(len(s), variant[i], np.int16))
@@ -199,23 +202,9 @@ class _RunFolder:
         self.gen = 0
         self.save()
 
-    def _check_environment(self):
-        """A note where the ``NSMBS_*`` options differ from those the run started with."""
-        try:
-            with open(os.path.join(self.dir, "config.json")) as fh:
-                then = json.load(fh).get("environment")
-        except (OSError, ValueError):
-            return
-        now = environment()
-        if then is not None and then != now:
-            diff = sorted(k for k in set(then) | set(now) if then.get(k) != now.get(k))
-            print(f"nsmbs: note: {self.dir} started with other NSMBS_* options ({', '.join(f'{k}={then.get(k)} now {now.get(k)}' for k in diff)}); "
-                  f"the run goes on with the current ones", file=sys.stderr)
-
     def start(self, pack, i, resume: bool):
         """The state to go on from: the newest checkpoint when resuming, else generation 0 (written)."""
         if resume:
-            self._check_environment()
             template = _state_template(pack.searches[i], self.keys, self.hyper)
             g, tree = checkpoint.restore_latest(self.ck_dir, {"state": template, "host": self.host.tree()})
             # Records after the checkpoint's generation go; with no usable checkpoint (stopped before the
@@ -294,6 +283,29 @@ def _device_mb():
     return stats["bytes_in_use"] / 2**20 if stats and "bytes_in_use" in stats else None
 
 
+def restore_environment(out_dir: str) -> None:
+    """Before a run directory goes on: the ``NSMBS_*`` options it started with (``config.json``'s
+    ``environment``) set again where this process has none, so that a resume needs nothing but the
+    folder. One set here to another value, or set here and not there, stays (a debugging override) and
+    is named in a note."""
+    try:
+        with open(os.path.join(out_dir, "config.json")) as fh:
+            then = json.load(fh).get("environment")
+    except (OSError, ValueError):
+        return
+    if then is None:
+        return
+    now = environment()
+    for k, v in then.items():
+        if k not in now:
+            os.environ[k] = v
+    other = sorted(k for k in now if then.get(k) != now[k])
+    if other:
+        print(f"nsmbs: note: {out_dir} started with other NSMBS_* options "
+              f"({', '.join(f'{k}={then.get(k)} now {now[k]}' for k in other)}); the run goes on with the current ones",
+              file=sys.stderr)
+
+
 def _open(config, out_dir, resume, overwrite, generations):
     """(config, resume) of a run directory about to run: prepared, with the stored config when resuming."""
     if not resume and config is None:
@@ -301,6 +313,7 @@ def _open(config, out_dir, resume, overwrite, generations):
     _prepare_dir(out_dir, resume, overwrite)
     if resume:
         config = stored_config(out_dir)
+        restore_environment(out_dir)
         if generations is not None:
             import dataclasses
             if generations < 0:
@@ -315,18 +328,19 @@ def _pack_key(config: RunConfig, backend: str):
 
 
 def run(config: RunConfig, out_dir: str, *, resume: bool = False, overwrite: bool = False, progress: bool = True,
-        generations: int | None = None, stop_after: int | None = None) -> dict:
+        generations: int | None = None, at_most: int | None = None) -> dict:
     """Runs (or resumes) ``config`` in ``out_dir``; returns the summary (also in summary.json).
 
-    ``generations`` overrides the target when resuming; ``stop_after`` stops (with a checkpoint)
-    after that many generations of this call, as an interruption would (for tests).
+    ``generations`` overrides the target when resuming; ``at_most`` runs at most that many
+    generations in this call and stops with a checkpoint, as an interruption would: a slice of a
+    longer run, which ``resume`` continues exactly.
     """
     t_call = time.time()
     config = _open(config, out_dir, resume, overwrite, generations)
-    return _run_pack([(config, out_dir, resume)], progress=progress, stop_after=stop_after, t_call=t_call)[0]
+    return _run_pack([(config, out_dir, resume)], progress=progress, at_most=at_most, t_call=t_call)[0]
 
 
-def _run_pack(items, *, progress=True, stop_after=None, t_call=None, deadline=None):
+def _run_pack(items, *, progress=True, at_most=None, t_call=None, deadline=None):
     """Runs ``items`` ([(config, out_dir, resume)], all of one :func:`_pack_key`) as one pack: every
     generation the children of all of them are evaluated as one batch. Returns their summaries.
     ``deadline`` (a ``time.time()``): no chunk starts after it; the runs stop with a checkpoint, as
@@ -364,16 +378,16 @@ def _run_pack(items, *, progress=True, stop_after=None, t_call=None, deadline=No
 
     def plan(stop):
         """(members, generations) of the next chunk: the unfinished runs furthest behind, as far as each
-        may go (its target, its next checkpoint); None at the end, on a stop signal or at ``stop_after``."""
+        may go (its target, its next checkpoint); None at the end, on a stop signal or at ``at_most``."""
         live = [i for i, f in enumerate(folders) if f.gen < f.target]
-        if not live or stop.flag or (stop_after is not None and done_here >= stop_after):
+        if not live or stop.flag or (at_most is not None and done_here >= at_most):
             return None
         if deadline is not None and time.time() >= deadline:
             return None
         g = min(folders[i].gen for i in live)
         idx = tuple(i for i in live if folders[i].gen == g)
         n = min([chunk] + [folders[i].room() for i in idx])
-        return idx, (n if stop_after is None else min(n, stop_after - done_here))
+        return idx, (n if at_most is None else min(n, at_most - done_here))
 
     def dispatch(p):
         if p is None:
@@ -500,7 +514,7 @@ def _state_template(search, keys, hyper):
 
 
 def sweep(configs, out_dir: str, *, overwrite: bool = False, progress: bool = True, pack: bool = True,
-          deadline: float | None = None, stop_after: int | None = None) -> list[dict]:
+          deadline: float | None = None, at_most: int | None = None) -> list[dict]:
     """Runs several configurations, each in ``out_dir/<robot>-<object>-<algo>``; returns the summaries
     in the order of ``configs``.
 
@@ -516,8 +530,8 @@ def sweep(configs, out_dir: str, *, overwrite: bool = False, progress: bool = Tr
 
     ``deadline`` (a ``time.time()``): no chunk of generations starts after it; every run stops with a
     checkpoint (its summary says ``complete: false``) and a later sweep continues it; a pack that had
-    not started by then is not started, and its runs' summaries are None. ``stop_after`` stops each
-    pack after that many generations of this call, as an interruption would (for tests)."""
+    not started by then is not started, and its runs' summaries are None. ``at_most`` runs each
+    pack at most that many generations in this call (:func:`run`'s)."""
     from ..evaluate import default_backend
     os.makedirs(out_dir, exist_ok=True)
     plans, seen = [], set()
@@ -550,7 +564,7 @@ def sweep(configs, out_dir: str, *, overwrite: bool = False, progress: bool = Tr
         if deadline is not None and time.time() >= deadline:
             break  # a pack not started before the deadline has no summary (None)
         for j, s in zip(members, _run_pack([items[j] for j in members], progress=progress, t_call=t_call,
-                                           deadline=deadline, stop_after=stop_after)):
+                                           deadline=deadline, at_most=at_most)):
             summaries[j] = s
         t_call = time.time()
     return summaries

@@ -15,7 +15,6 @@ import numpy as np
 
 from .algorithms import ALGORITHMS
 from ..errors import InputError
-from ..evaluate import JITTABLE
 from .config import SearchConfig
 from .hyper import Hyper
 
@@ -47,7 +46,7 @@ class Search:
     with no communication; the number of runs must be a multiple of the device count."""
 
     cfg: SearchConfig
-    evaluate: object  # an nsmbs_jax.evaluate.Evaluator (or any callable genomes -> Outcome with .pure)
+    evaluate: object  # genomes [B, G] -> Outcome; with ``jittable`` true, also ``pure`` (a JAX function)
     genome_size: int
     devices: tuple = None
 
@@ -58,7 +57,7 @@ class Search:
         self._init = jax.jit(jax.vmap(a.init))
         self._ask = jax.jit(jax.vmap(a.ask))
         self._tell = jax.jit(jax.vmap(a.tell))
-        self.pure = getattr(self.evaluate, "backend", "native") in JITTABLE  # evaluated inside the jit
+        self.pure = bool(getattr(self.evaluate, "jittable", False))  # evaluated inside the jit
         self.mesh = None
         if self.pure:
             step, scan, init = self._pure_step, self._pure_scan, self._pure_init
