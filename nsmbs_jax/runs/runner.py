@@ -1,11 +1,12 @@
-"""``run(config, out_dir)``: a search with its run directory, progress bar, checkpoints and exact resume.
+"""``run(config, out_dir)``: a search with its run directory, progress bar, checkpoints and exact resume;
+``sweep(configs, out)``: several, those of one scene packed into one batch a generation.
 
 Run directory:
-  config.json      the RunConfig plus versions and the backend actually used
+  config.json      the RunConfig plus versions, the backend actually used and the NSMBS_* options
   metrics.jsonl    one line per seed per generation (cumulative values)
   summary.json     per seed and aggregated metrics
   repertoire.npz   every successful evaluation (append-only chunks, see runs.repertoire)
-  timing.jsonl     one line per call of run/resume: where its time went and evaluations per second
+  timing.jsonl     one line per call of run/resume: where its time went, evaluations per second, memory
   checkpoints/     orbax checkpoints every ``checkpoint_every`` generations, at the end, on SIGINT/SIGTERM
 """
 from __future__ import annotations
