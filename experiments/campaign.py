@@ -179,7 +179,9 @@ def status(a):
         print(f"{e:12s} {d:34s} {max(done, 0):5d} / {target:<5d} {'done' if complete else ''}")
     for f in sorted(os.listdir(a.out)) if os.path.isdir(a.out) else []:
         if f.endswith(".pid"):
-            print(f"{f[:-4]}: {'running' if _alive(os.path.join(a.out, f)) else 'not running'}")
+            p = os.path.join(a.out, f)
+            mine = open(p).read().strip() == str(os.getpid())
+            print(f"{f[:-4]}: {'this call, ending' if mine else 'running' if _alive(p) else 'not running'}")
     return 0
 
 

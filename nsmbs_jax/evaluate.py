@@ -25,9 +25,9 @@ JITTABLE = ("mjx", "warp")  # backends whose evaluation is a pure JAX function
 
 
 def default_backend() -> str:
-    """``native`` on the CPU. With an accelerator: ``warp`` where warp-lang is installed (MuJoCo Warp's
-    kernels ran 6.9 M physics steps/s at 16,384 worlds on an H100, MJX-JAX 0.5 M: benchmarks/RESULTS.md),
-    else ``mjx``."""
+    """``native`` on the CPU. With an accelerator: ``warp`` where warp-lang is installed (on Kuka + cube
+    MuJoCo Warp ran 13.8 M physics steps/s at 16,384 worlds on an H100, where MJX-JAX needs 65,536
+    worlds and a 6/6 solver for 1 M: benchmarks/RESULTS.md), else ``mjx``."""
     platform = jax.default_backend()
     if platform not in ("gpu", "tpu", "cuda", "rocm"):
         return "native"
@@ -38,7 +38,7 @@ def default_backend() -> str:
 #: episodes per compiled program on the CPU (see :class:`Evaluator`)
 CPU_CHUNK = 64
 #: episodes per compiled program of the JIT backends on an accelerator: a card runs more steps a second
-#: the more worlds it steps at once (warp, H100: 3.5 M steps/s at 4,096, 6.9 M at 16,384), and chunks
+#: the more worlds it steps at once (warp, H100: 1.30 M steps/s at 512, 13.8 M at 16,384), and chunks
 #: run one after another, so a batch cut in two costs twice the latency: 100 seeds' 5,000 children took
 #: 2.40 s a generation as one chunk, 4.37 s as two of 4,096 and 3.89 s as two of 2,500 (H100,
 #: benchmarks/search_split.py); one chunk held 3.1 GB of the card's memory
