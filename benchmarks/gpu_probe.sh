@@ -6,7 +6,7 @@
 # wheel (149 MB) is over one call's 64 MiB: it travels as an xz'd tar of its package (without its
 # CPU compiler, tests and examples) cut in two, .wpa/part00 with the wheels in a first call (kept in
 # /tmp/wp) and .wpb/part01 in the next call on the same warm machine. How to make them:
-# benchmarks/RESULTS.md, "Running the GPU rows".
+# benchmarks/README.md, "Running the GPU rows".
 #
 # MODE  mjx   MJX-JAX: physics at $BATCHES for each pair in $SOLVERS, then the 10-seed search
 #       warp  MuJoCo Warp: the 10-seed search for each pair in $WSOLVERS (first: it compiles the
