@@ -10,7 +10,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 # built so that this file does not match itself
 HISTORY = re.compile("sess" + r"ion[ _-]?\d+", re.IGNORECASE)
 LINK = re.compile(r"!?\[[^\]]*\]\(([^)\s]+)\)")
-DOCS = ["README.md", "benchmarks/RESULTS.md", "experiments/README.md"]
+DOCS = ["README.md", "benchmarks/RESULTS.md", "benchmarks/README.md", "experiments/README.md"]
 
 
 def tracked_files():
