@@ -240,8 +240,9 @@ class _RunFolder:
         every = self.config.checkpoint_every
         return min(self.target - self.gen, every - self.gen % every)
 
-    def keep(self, g0, g1, ch, out, states):
-        """Records of generations g0 + 1..g1 (one chunk) and the checkpoint that falls on g1."""
+    def keep(self, g0, g1, ch, out, states, memory):
+        """Records of generations g0 + 1..g1 (one chunk), the checkpoint that falls on g1, and
+        ``memory`` ([host RSS MB, device MB], read once for the pack) after it."""
         tb = time.time()
         ch, out = jax.device_get((ch, out))  # one transfer of the chunk, not one per field and seed
         rows_l, lines_l = [], []
@@ -252,7 +253,7 @@ class _RunFolder:
         self.flush(g0 + 1, g1, rows_l, lines_l)
         if g1 % self.config.checkpoint_every == 0 or g1 == self.target:
             self.save()  # (self.states is this chunk's end: the next chunk's result replaces it only later)
-        self.memory.append([int(g1), _rss_mb(), _device_mb()])
+        self.memory.append([int(g1)] + memory)
         self.book_s += time.time() - tb
 
     def finish(self, t_call, t_loop, is_mug, packed_with):
@@ -289,11 +290,8 @@ def restore_environment(out_dir: str) -> None:
     ``environment``) set again where this process has none, so that a resume needs nothing but the
     folder. One set here to another value, or set here and not there, stays (a debugging override) and
     is named in a note."""
-    try:
-        with open(os.path.join(out_dir, "config.json")) as fh:
-            then = json.load(fh).get("environment")
-    except (OSError, ValueError):
-        return
+    from .folder import run_config
+    then = run_config(out_dir).get("environment")
     if then is None:
         return
     now = environment()
@@ -414,8 +412,9 @@ def _run_pack(items, *, progress=True, at_most=None, t_call=None, deadline=None)
             # state checkpointed below stays valid as the next chunk's input).
             pending = dispatch(plan(stop))
             try:
+                memory = [_rss_mb(), _device_mb()]
                 for i, (states, ch, out) in zip(idx, res):
-                    folders[i].keep(starts[i], folders[i].gen, ch, out, states)
+                    folders[i].keep(starts[i], folders[i].gen, ch, out, states, memory)
             except BaseException:
                 if pending is not None:  # never left running: jaxlib 0.10's CPU client can hang at exit
                     jax.block_until_ready(pending[3])

@@ -45,9 +45,6 @@ class Pack:
         self.pure = searches[0].pure
         self._compiled = {}
 
-    def __len__(self):
-        return len(self.searches)
-
     def init(self, i: int, keys, hyper=None):
         """Member ``i``'s :meth:`Search.init`."""
         return self.searches[i].init(keys, hyper)
@@ -62,25 +59,26 @@ class Pack:
         return [jax.tree.map(lambda x, a=a, b=b, c=c: x[a:b].reshape(c.shape[:2] + x.shape[1:]), out)
                 for a, b, c in zip([0] + ends[:-1], ends, children)]
 
-    def _pure_step(self, idx, states):
-        asked = [jax.vmap(self.searches[i].algo.ask)(s) for i, s in zip(idx, states)]
+    def _step(self, idx, states):
+        """One generation of the members ``idx``: inside a jit (MJX, Warp) with the algorithms' own
+        vmapped ask and tell, else with each member's jitted ones around one host evaluation."""
+        if self.pure:
+            ask = [jax.vmap(self.searches[i].algo.ask) for i in idx]
+            tell = [jax.vmap(self.searches[i].algo.tell) for i in idx]
+        else:
+            ask = [self.searches[i]._ask for i in idx]
+            tell = [self.searches[i]._tell for i in idx]
+        asked = [f(s) for f, s in zip(ask, states)]
         children = [c for _, c in asked]
         outs = self._evaluate(children)
-        new = tuple(jax.vmap(self.searches[i].algo.tell)(s, c, o) for i, (s, c), o in zip(idx, asked, outs))
+        new = tuple(f(s, c, o) for f, (s, c), o in zip(tell, asked, outs))
         return new, tuple(children), tuple(outs)
 
     def _pure_scan(self, idx, states, n):
         def body(s, _):
-            s, ch, out = self._pure_step(idx, s)
+            s, ch, out = self._step(idx, s)
             return s, (ch, out)
         return jax.lax.scan(body, states, None, n)
-
-    def _host_step(self, idx, states):
-        asked = [self.searches[i]._ask(s) for i, s in zip(idx, states)]
-        children = [c for _, c in asked]
-        outs = self._evaluate(children)
-        new = tuple(self.searches[i]._tell(s, c, o) for i, (s, c), o in zip(idx, asked, outs))
-        return new, tuple(children), tuple(outs)
 
     def steps(self, idx, states, n: int):
         """``n`` generations of the members ``idx`` from ``states``: one (states, children, outcome) each."""
@@ -97,7 +95,7 @@ class Pack:
             return list(zip(states, ch, out))
         hist = []
         for _ in range(n):
-            states, ch, out = self._host_step(idx, states)
+            states, ch, out = self._step(idx, states)
             hist.append((ch, out))
         res = []
         for j in range(len(idx)):
@@ -107,9 +105,4 @@ class Pack:
         return res
 
 
-def make_pack(searches) -> Pack:
-    """A :class:`Pack` of ``searches`` (they must share one evaluator)."""
-    return Pack(searches)
-
-
-__all__ = ["Pack", "make_pack"]
+__all__ = ["Pack"]
