@@ -191,7 +191,7 @@ print(min(r, key=lambda x: x['rollout_s'])['warp_unroll'] if r else 1)")
       NSMBS_WARP_DETERMINISTIC=$det NSMBS_WARP_UNROLL=$un timeout ${RUN_TIMEOUT:-150} $R --out /tmp/rep_$name 2>&1 | grep -v -i warning | tail -2
       mkdir -p "$OUT/repeat_$name" && cp /tmp/rep_$name/metrics.jsonl /tmp/rep_$name/timing.jsonl "$OUT/repeat_$name/" 2>/dev/null
     done
-    echo "${RGENS:-30} generations, rollout ${NSMBS_WARP_ROLLOUT:-step}" | tee -a "$OUT/repeat.txt"
+    echo "${RGENS:-30} generations, rollout ${NSMBS_WARP_ROLLOUT:-episode}" | tee -a "$OUT/repeat.txt"
     RDETS=$RDETS RUNROLL=${RUNROLL:-0} python3 - <<'PY' 2>&1 | tee -a "$OUT/repeat.txt"
 import json, os, jax, numpy as np
 from nsmbs_jax.runs import checkpoint

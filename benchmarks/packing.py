@@ -5,10 +5,13 @@ pack=True)``: one evaluation of all conditions' children a generation) and one b
 GPU: packed at least 4x faster; the row also projects the full experiment (``--project-generations``).
 
     python benchmarks/packing.py --backend native --seeds 2 --generations 4 [--rounds 2] [--threads 2]
+    python benchmarks/packing.py --backend warp --seeds 20 --generations 20 --rounds 1
         [--robot baxter --object mug] [--algos nsmbs ns ...] [--json out.json]
 
 Per mode and round: the wall time of the sweep, and its generations' time (``timing.jsonl``'s
-chunks after each run's first, which compiled it, so start-up and compiles are left out; packed:
+chunks after each run's first, which compiled it, so start-up and compiles are left out: at least
+two chunks, so at least 2 generations on the native backend and 20 on MJX/Warp, whose chunks are 10
+generations; packed:
 the pack's chunks, one by one: the sum over runs). ``ratio`` is the median over rounds of one by
 one / packed generation time; ``projected_minutes`` is ``project-generations`` times the packed
 seconds a generation, at these seeds.
@@ -46,24 +49,28 @@ def main(argv=None):
     p.add_argument("--backend", default=None, help="native, mjx or warp (default: the machine's default)")
     p.add_argument("--threads", type=int, default=None)
     p.add_argument("--seeds", type=int, default=2)
-    p.add_argument("--generations", type=int, default=4, help="at least 2: the first chunk compiles")
+    p.add_argument("--generations", type=int, default=None,
+                   help="at least two chunks, since the first compiles (default: 4 native, 20 MJX/Warp)")
     p.add_argument("--rounds", type=int, default=2)
     p.add_argument("--mu", type=int, default=None, help="population (default: the paper's)")
     p.add_argument("--lam", type=int, default=None, help="children a generation (default: the paper's)")
     p.add_argument("--project-generations", type=int, default=2000)
     p.add_argument("--json")
     a = p.parse_args(argv)
-    if a.generations < 2:
-        p.error("--generations must be at least 2 (the first chunk compiles)")
 
     import nsmbs_jax  # noqa: F401
     from nsmbs_jax.bench import device_label, write_rows
     from nsmbs_jax.evaluate import default_backend
     from nsmbs_jax.runs import RunConfig, sweep
+    from nsmbs_jax.runs.runner import chunk_generations
     from nsmbs_jax.search import ALGORITHMS, SearchConfig
 
     a.algos = a.algos or list(ALGORITHMS)
     backend = a.backend or default_backend()
+    chunk = chunk_generations(backend)
+    a.generations = a.generations or max(4, 2 * chunk)
+    if a.generations < 2 * chunk:
+        p.error(f"--generations must be at least {2 * chunk} on {backend} (two chunks of {chunk}: the first compiles)")
     sizes = {k: v for k, v in (("mu", a.mu), ("lam", a.lam)) if v is not None}
     configs = [RunConfig(robot=a.robot, object=a.object, algo=g, seeds=a.seeds, generations=a.generations,
                          backend=backend, threads=a.threads, checkpoint_every=a.generations,

@@ -145,7 +145,7 @@ def _cmd_robustness(args):
     changes = {k: getattr(args, k) for k in FIELD_HELP if getattr(args, k) is not None}
     p = dataclasses.replace(PRESETS[args.preset], **changes)
     r = robustness(args.dir, trials=args.trials, seed=args.seed, sample=args.sample, perturbation=p,
-                   preset=args.preset, threads=args.threads, backend=args.backend)
+                   preset=args.preset, threads=args.threads, backend=args.backend, batch=args.batch)
     styles = ", ".join(f"{k} {v:.2f}" for k, v in r["by_style"].items())
     print(f"{r['robot']}/{r['object']}: {r['entries']} entries x {r['trials']} trials, mean robustness {r['mean']:.3f}, "
           f"{100 * r['share_at_least_0_8']:.1f} % at 0.8 or more" + (f" (by style: {styles})" if styles else "")
@@ -210,6 +210,8 @@ def add_commands(sub):
     for name, text in FIELD_HELP.items():
         s.add_argument("--" + name.replace("_", "-"), type=float, default=None, dest=name, help=text + " (overrides the preset)")
     s.add_argument("--threads", type=int, default=None, help="native threads (default: the run's, else all cores)")
+    s.add_argument("--batch", type=int, default=None, metavar="N",
+                   help="episodes a call, entries x trials (default: 512 native, 16384 warp)")
     s.add_argument("--backend", default=None, help="native (every range) or warp (per-world model fields on a GPU; "
                                                     "no mass range); default warp where it is the machine's backend, else native")
     s.set_defaults(func=_cmd_robustness)

@@ -263,9 +263,13 @@ class WarpTrialRunner:
         return np.concatenate(succ), jax.tree.map(lambda *x: np.concatenate(x), *outs)
 
 
+#: episodes a call by default, per backend (:func:`robustness`'s ``batch``)
+BATCH = {"native": 512, "warp": 16384}
+
+
 def robustness(run_dir, trials: int = 32, seed: int = 0, sample: int | None = None,
                perturbation: Perturbation = Perturbation(), preset: str | None = None, threads: int | None = None,
-               batch: int = 512, progress: bool = True, backend: str | None = None) -> dict:
+               batch: int | None = None, progress: bool = True, backend: str | None = None) -> dict:
     """Scores every repertoire entry of ``run_dir`` (or ``sample`` of them, drawn with ``seed``) by the
     share of ``trials`` perturbed re-runs that succeed, on the native backend with the run's physics
     options. Writes ``robustness.npz`` (``index`` [n] int64 rows of the repertoire, ``successes`` [n]
@@ -273,7 +277,9 @@ def robustness(run_dir, trials: int = 32, seed: int = 0, sample: int | None = No
     ``trial_dyaw`` [trials], ``trial_friction`` [trials, 3], ``trial_mass`` [trials],
     ``trial_actuator`` [trials, nu], ``trial_target`` [trials, n_dof]) and ``robustness.json`` (the
     settings, the mean, the share at or above 0.5 and 0.8, and per mug style); returns the summary.
-    Deterministic for a given seed on the CPU. Episodes run ``batch`` at a time.
+    Deterministic for a given seed on the CPU. Episodes run ``batch`` at a time (default
+    :data:`BATCH`: 512 on the native backend; 16,384 worlds on warp, where a call of fewer worlds
+    costs about as much as a full one, ``benchmarks/RESULTS.md``).
 
     ``backend``: ``native`` (MuJoCo's C rollouts on host threads, every perturbation) or ``warp``
     (:class:`WarpTrialRunner`: per-world model fields on a GPU; no mass range); default ``warp``
@@ -285,12 +291,13 @@ def robustness(run_dir, trials: int = 32, seed: int = 0, sample: int | None = No
         raise InputError(f"--trials must be an integer >= 1, got {trials}")
     if sample is not None and sample < 1:
         raise InputError(f"--sample must be >= 1, got {sample}")
-    if batch < 1:
-        raise InputError(f"batch must be >= 1, got {batch}")
     from .evaluate import default_backend
     backend = backend or ("warp" if default_backend() == "warp" else "native")
     if backend not in ("native", "warp"):
         raise InputError(f"robustness trials run on the native or the warp backend, not '{backend}'")
+    batch = BATCH[backend] if batch is None else batch
+    if not isinstance(batch, int) or batch < 1:
+        raise InputError(f"--batch must be an integer >= 1, got {batch}")
     if backend == "warp" and perturbation.mass:
         raise InputError("a mass perturbation runs on the native backend (--backend native): MuJoCo Warp keeps "
                          "the constants derived from the masses at the model's compile")

@@ -157,6 +157,8 @@ def test_command_line_errors_are_one_line(tmp_path, capsys):
     assert "not a run directory" in capsys.readouterr().err
     assert main(["robustness", str(tmp_path), "--trials", "0"]) == 2
     assert "--trials" in capsys.readouterr().err
+    assert main(["robustness", str(tmp_path), "--batch", "0"]) == 2
+    assert "--batch" in capsys.readouterr().err
     assert main(["robustness", str(tmp_path), "--position", "-0.01"]) == 2
     err = capsys.readouterr().err
     assert "position" in err and len(err.strip().splitlines()) == 1

@@ -34,6 +34,12 @@ from .metrics import N_CELLS, aggregate, quaternion_cell, summarize_seed
 B3, B4 = (slice(*COMPONENT_SLICES[2]), slice(*COMPONENT_SLICES[3]))  # the descriptor's gripper position and orientation
 
 
+def chunk_generations(backend: str) -> int:
+    """Generations in one chunk (one dispatch, one record) on ``backend``: 1 on the native backend,
+    whose search runs on the host, 10 where a chunk is one jitted ``lax.scan`` (MJX, Warp)."""
+    return 1 if backend == "native" else 10
+
+
 def _versions():
     """Versions of what a run's numbers depend on, and the device they came from. A package found
     on the path but not installed (no metadata, e.g. wheels unpacked with ``pip --target``) gives its
@@ -371,7 +377,7 @@ def _run_pack(items, *, progress=True, at_most=None, t_call=None, deadline=None)
         desc = (f"{c0.algo} {c0.robot}/{c0.object}" if len(items) == 1 else
                 f"{len(items)} runs {c0.robot}/{c0.object}")
         bar = tqdm(total=total, initial=initial, desc=desc, unit="gen", dynamic_ncols=True, file=sys.stderr)
-    chunk = 1 if backend == "native" else 10
+    chunk = chunk_generations(backend)
     t0 = time.time()
     done_here = 0
 
