@@ -38,6 +38,7 @@ def _cmd_evaluate(args):
 
 
 def _run_config(args):
+    from .rollout.warp_options import FIELD_HELP
     from .runs import RunConfig
     from .search import SearchConfig
 
@@ -51,11 +52,12 @@ def _run_config(args):
     if args.vary:
         over["vary"] = _parse_vary(args.vary)
     s = {k: getattr(args, k) for k in ("mu", "lam", "k", "archive_add") if getattr(args, k) is not None}
+    w = {k: getattr(args, "warp_" + k) for k in FIELD_HELP if getattr(args, "warp_" + k) is not None}
     if args.config:
-        return RunConfig.from_file(args.config, search=s, **over)
+        return RunConfig.from_file(args.config, search=s, warp=w, **over)
     over = {k: v for k, v in over.items() if v is not None}
     algo = over.get("algo", "nsmbs")
-    return RunConfig(search=SearchConfig(algo=algo, **s), **over)
+    return RunConfig(search=SearchConfig(algo=algo, **s), warp=w, **over)
 
 
 def _parse_vary(items):
@@ -258,6 +260,12 @@ def add_commands(sub):
                    help="native: simulate a resting, untouched object at every step (MuJoCo's sleeping off; slower, same outcomes on the fixtures)")
     s.add_argument("--vary", action="append", metavar="NAME=V1,V2",
                    help="sweep a per-run rate (sigma, p_gene, p_crossover, k) in the same program; repeatable (grid)")
+    from .rollout.warp_options import CHOICES, FIELD_HELP, WarpOptions
+    warp_d = WarpOptions()
+    for name, text in FIELD_HELP.items():
+        s.add_argument("--warp-" + name.replace("_", "-"), dest="warp_" + name, metavar=name.upper(),
+                       choices=CHOICES.get(name), type=type(getattr(warp_d, name)),
+                       help=f"warp backend: {text} (default {getattr(warp_d, name)})")
     s.add_argument("--config", help="TOML or JSON file with RunConfig fields (command-line values win)")
     s.add_argument("--out", help="run directory (default runs/<robot>-<object>-<algo>)")
     s.add_argument("--overwrite", action="store_true", help="replace an existing run directory")

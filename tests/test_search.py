@@ -243,3 +243,28 @@ def test_per_run_rates_are_validated():
     s = make_search(cfg, Synthetic())
     with pytest.raises(InputError, match="runs"):
         s.init(jax.vmap(jax.random.PRNGKey)(jnp.arange(3)), Hyper.stack(cfg, [{}, {}]))
+
+
+@pytest.mark.parametrize("algo", ["nsmbs", "ns", "map-elites", "random", "random-ea"])
+def test_tell_returns_the_state_and_the_generations_metrics(algo):
+    """``state, metrics = algo.tell(state, children, outcome)``: the state the search loop keeps, and
+    the generation in numbers, counted here again from the outcomes with NumPy."""
+    from nsmbs_jax.search import ALGORITHMS
+    cfg = SearchConfig(algo=algo, mu=30, lam=15, k=5, archive_size=300, archive_add=5, me_cells=100, sigma=0.04)
+    a, ev = ALGORITHMS[algo](cfg, Synthetic.genome_size), Synthetic()
+    key, g0 = a.init_genomes(jax.random.PRNGKey(3))
+    o0 = ev(g0)
+    state = a.init(key, g0, o0)
+    evals, succ = cfg.mu, int(np.asarray(o0.success).sum())
+    tell = jax.jit(a.tell)
+    for gen in range(1, 9):
+        state, children = a.ask(state)
+        out = ev(children)
+        new, m = tell(state, children, out)
+        assert new.generation == gen and jax.tree.structure(new) == jax.tree.structure(state)
+        evals, succ = evals + cfg.lam, succ + int(np.asarray(out.success).sum())
+        want = dict(generation=gen, evaluations=evals, successes=succ,
+                    generation_successes=int(np.asarray(out.success).sum()),
+                    generation_touched=int(np.asarray(out.touched).sum()), archive_count=int(new.archive.count))
+        assert {k: int(v) for k, v in m.items()} == want and all(v.dtype == jnp.int32 for v in m.values())
+        state = new

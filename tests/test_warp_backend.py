@@ -86,7 +86,7 @@ def test_step_io_copies_change_no_result(monkeypatch):
     ev = evaluator("kuka_iiwa14", "cube", "native")
     ctrl, _ = ev._controls(jnp.asarray(fixture_genomes("kuka_iiwa14/cube")))
     ctrl = ctrl[:, :30]
-    build = warp_backend.make_batch_rollout.__wrapped__  # not the cached one: the variant is read at build time
+    build = warp_backend.make_batch_rollout  # cached by the options in force: each variant is its own
     monkeypatch.setenv("NSMBS_WARP_ROLLOUT", "step")  # these knobs are the step scan's
     monkeypatch.delenv("NSMBS_WARP_STEP_IO", raising=False)
     copied = jax.jit(build(ev.scene, 2))(ctrl)
@@ -176,7 +176,7 @@ def test_deterministic_warp_gives_the_same_episodes(monkeypatch):
     made = []
     real = warp_backend._episode_rollout
     monkeypatch.setattr(warp_backend, "_episode_rollout", lambda *a: made.append(real(*a)) or made[-1])
-    b = jax.block_until_ready(jax.jit(warp_backend.make_batch_rollout.__wrapped__(ev.scene, 2))(ctrl))
+    b = jax.block_until_ready(jax.jit(warp_backend.make_batch_rollout(ev.scene, 2))(ctrl))
     ran = [r.runner for r in made if r.runner.ready]  # made when first run
     assert ran and all(int(p.mw.opt.deterministic) == 7 for x in ran for p in x.parts)
     assert np.asarray(b.finite).all()
@@ -195,14 +195,14 @@ def test_episode_rollout_gives_the_step_records(monkeypatch):
     monkeypatch.delenv("NSMBS_WARP_ROLLOUT", raising=False)
     assert warp_backend.rollout_mode() == "episode"
     monkeypatch.setenv("NSMBS_WARP_ROLLOUT", "step")
-    a = jax.jit(warp_backend.make_batch_rollout.__wrapped__(ev.scene, 2))(ctrl)
+    a = jax.jit(warp_backend.make_batch_rollout(ev.scene, 2))(ctrl)
     monkeypatch.setenv("NSMBS_WARP_ROLLOUT", "episode")
-    f = jax.jit(warp_backend.make_batch_rollout.__wrapped__(ev.scene, 2))
+    f = jax.jit(warp_backend.make_batch_rollout(ev.scene, 2))
     b, c = f(ctrl), f(ctrl)
     for k, x, y, z in zip(a._fields, a, b, c):
         np.testing.assert_array_equal(np.asarray(y), np.asarray(x), err_msg=k)
         np.testing.assert_array_equal(np.asarray(z), np.asarray(x), err_msg=k)
-    starved = jax.jit(warp_backend.make_batch_rollout.__wrapped__(ev.scene, 2, contacts=1))(ctrl[:, :5])
+    starved = jax.jit(warp_backend.make_batch_rollout(ev.scene, 2, contacts=1))(ctrl[:, :5])
     assert not np.asarray(starved.finite)[:, 1:].any()
     with pytest.raises(ValueError, match="runs 2 worlds"):
         f(jnp.concatenate([ctrl, ctrl]))
@@ -225,7 +225,7 @@ def test_steps_per_graph_change_no_value(monkeypatch):
     runs = {}
     for k in ("8", "1", "64"):
         monkeypatch.setenv("NSMBS_WARP_GRAPH_STEPS", k)
-        runs[k] = jax.jit(warp_backend.make_batch_rollout.__wrapped__(ev.scene, 2))(ctrl)
+        runs[k] = jax.jit(warp_backend.make_batch_rollout(ev.scene, 2))(ctrl)
     for k in ("1", "64"):
         for f, x, y in zip(runs["8"]._fields, runs["8"], runs[k]):
             np.testing.assert_array_equal(np.asarray(y), np.asarray(x), err_msg=f"{f} at {k} steps a graph")
@@ -252,7 +252,7 @@ def test_world_streams_change_no_value(monkeypatch):
     runs = {}
     for k in ("1", "2", "3", "5"):
         monkeypatch.setenv("NSMBS_WARP_STREAMS", k)
-        f = jax.jit(warp_backend.make_batch_rollout.__wrapped__(ev.scene, 3))
+        f = jax.jit(warp_backend.make_batch_rollout(ev.scene, 3))
         runs[k] = (f(ctrl), f(ctrl))
     one = runs["1"][0]
     assert any(not np.array_equal(np.asarray(x)[0], np.asarray(x)[2]) for x in one)  # the worlds differ: a mix-up shows
@@ -316,7 +316,7 @@ def test_solver_iteration_cap_is_not_an_overflow(monkeypatch):
     assert bits & warp_backend.not_an_overflow(), "the capped solver set no iteration bit"
     assert not bits & ~warp_backend.not_an_overflow()
     ctrl = jnp.tile(jnp.asarray(scene.ctrl_open, jnp.float32), (2, 5, 1))
-    rec = jax.jit(warp_backend.make_batch_rollout.__wrapped__(scene, 2))(ctrl)
+    rec = jax.jit(warp_backend.make_batch_rollout(scene, 2))(ctrl)
     assert np.asarray(rec.finite).all()
 
 
@@ -367,7 +367,7 @@ def test_graph_cache_sizes_reads_mjx_registry(monkeypatch):
     monkeypatch.setenv("NSMBS_WARP_ROLLOUT", "step")
     ev = evaluator("kuka_iiwa14", "cube", "native")
     ctrl, _ = ev._controls(jnp.asarray(fixture_genomes("kuka_iiwa14/cube")))
-    rec = jax.jit(warp_backend.make_batch_rollout.__wrapped__(ev.scene, 2))(ctrl[:, :20])
+    rec = jax.jit(warp_backend.make_batch_rollout(ev.scene, 2))(ctrl[:, :20])
     assert np.asarray(rec.finite).all()
     sizes = warp_backend.graph_cache_sizes()
     assert sizes and all(s == 0 for s in sizes)

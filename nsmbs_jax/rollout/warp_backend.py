@@ -1,7 +1,7 @@
 """``warp`` backend: MuJoCo Warp's CUDA (or CPU) kernels called from JAX through XLA's FFI, jittable.
 
 By default (:func:`rollout_mode`) a batch of episodes is one FFI call that runs every step
-(``rollout.warp_episode``); ``NSMBS_WARP_ROLLOUT=step`` runs MJX's MuJoCo Warp implementation
+(``rollout.warp_episode``); ``WarpOptions(rollout="step")`` runs MJX's MuJoCo Warp implementation
 (``mjx.put_model(..., impl="warp")``) in the ``mjx`` backend's ``jax.lax.scan`` over steps and
 ``vmap`` over episodes, one FFI call a step. Both give the same records. It runs the
 scene with the record's sensors (``rollout.sensors.sensor_model``), so its record comes from the
@@ -18,13 +18,12 @@ never as a silently wrong result. MuJoCo Warp's in-kernel overflow prints are of
 The worlds of one call share the contact pool, and on a GPU MuJoCo Warp fills it with atomics,
 so contacts may come in a different order from run to run: unlike ``native`` (bit-identical at any
 thread count), a ``warp`` run is not promised to repeat bit for bit on a GPU (on Warp's CPU device it
-does, ``tests/test_warp_backend.py``). ``NSMBS_WARP_DETERMINISTIC=all`` turns on MuJoCo Warp's
+does, ``tests/test_warp_backend.py``). ``WarpOptions(deterministic="all")`` turns on MuJoCo Warp's
 determinism (:func:`determinism`: sorted contacts, canonical constraint rows, run-to-run atomics). Needs the optional ``warp-lang`` package (``pip install 'nsmbs_jax[warp]'``).
 """
 from __future__ import annotations
 
 import functools
-import os
 
 import jax
 import jax.numpy as jnp
@@ -32,8 +31,9 @@ import jax.numpy as jnp
 from . import sensors
 from .record import Record
 from .warp_options import (  # noqa: F401  (the backend's options and model, re-exported)
-    DETERMINISM_PARTS, STEP_IO, available, box_box, constraint_budget, determinism, graph_mode, graph_steps,
-    not_an_overflow, opt_overrides, scan_unroll, step_io, warp_model, world_streams)
+    DETERMINISM_PARTS, ROLLOUT_MODES, STEP_IO, WarpOptions, active, available, box_box, constraint_budget,
+    determinism, graph_mode, graph_steps, not_an_overflow, opt_overrides, scan_unroll, step_io, use, warp_model,
+    world_streams)
 
 
 def graph_cache_sizes() -> list[int]:
@@ -98,10 +98,14 @@ def fit_sensor_type_masks(impl, *, sleeping: bool):
     return impl.replace(**fitted)
 
 
-@functools.lru_cache(maxsize=16)
 def put_scene(scene):
-    """``(sensor MjModel, MJX Warp model)`` of a scene, as :func:`warp_model` makes it; raises a one-line
-    error if MuJoCo Warp cannot run it."""
+    """``(sensor MjModel, MJX Warp model)`` of a scene, as :func:`warp_model` makes it with the
+    :func:`active` options; raises a one-line error if MuJoCo Warp cannot run it."""
+    return _put_scene(scene, active())
+
+
+@functools.lru_cache(maxsize=16)
+def _put_scene(scene, options):
     from ..errors import InputError
     why = available()
     if why:
@@ -113,37 +117,40 @@ def put_scene(scene):
         raise InputError(f"MuJoCo Warp cannot run scene {scene.name}: {str(exc).splitlines()[0]}") from None
 
 
-#: values of ``NSMBS_WARP_ROLLOUT`` (see :func:`rollout_mode`)
-ROLLOUT_MODES = ("step", "episode")
-
-
 def rollout_mode() -> str:
     """How a batch of episodes reaches MuJoCo Warp: ``episode`` (the default, ``rollout.warp_episode``:
-    the whole episode in one FFI call, captured graphs of ``NSMBS_WARP_GRAPH_STEPS`` steps replayed) or ``step`` (``mjx.step``
-    in a ``jax.lax.scan``, one FFI call a step). ``NSMBS_WARP_ROLLOUT`` picks it. Both give the same
-    records; on an H200 the 10-seed generation's 500 episodes took 0.781 s by episode and 0.829 s by
-    step (``bash benchmarks/gpu_probe.sh episode`` on an H200)."""
-    mode = os.environ.get("NSMBS_WARP_ROLLOUT", "episode").strip().lower()
-    if mode not in ROLLOUT_MODES:
-        from ..errors import InputError
-        raise InputError(f"NSMBS_WARP_ROLLOUT={mode} is not one of {', '.join(ROLLOUT_MODES)}")
-    return mode
+    the whole episode in one FFI call, captured graphs of ``graph_steps`` steps replayed) or ``step``
+    (``mjx.step`` in a ``jax.lax.scan``, one FFI call a step): :class:`WarpOptions`'s ``rollout``. Both
+    give the same records; on an H200 the 10-seed generation's 500 episodes took 0.781 s by episode
+    and 0.829 s by step (``bash benchmarks/gpu_probe.sh episode`` on an H200)."""
+    return active().rollout
 
 
 @functools.lru_cache(maxsize=64)
-def _episode_rollout(scene, nworld: int, nstep: int, contacts: int, streams: int = 1):
+def _episode_rollout(scene, nworld: int, nstep: int, contacts: int, options):
     from .warp_episode import make_episode_rollout
-    return make_episode_rollout(scene, nworld, nstep, contacts, streams)
+    with use(options):
+        return make_episode_rollout(scene, nworld, nstep, contacts, options.streams)
 
 
-@functools.lru_cache(maxsize=64)
 def make_batch_rollout(scene, nworld: int, contacts: int | None = None):
-    """Returns ``rollout(ctrl [nworld, N, nu]) -> Record [nworld, N, ...]`` (pure and jittable).
+    """Returns ``rollout(ctrl [nworld, N, nu]) -> Record [nworld, N, ...]`` (pure and jittable), built
+    with the :func:`active` options (:class:`WarpOptions`).
 
     ``nworld`` is fixed because MuJoCo Warp sizes its contact pool for all worlds of the call:
     ``contacts`` (default ``Scene.contact_budget``) a world. :func:`rollout_mode` picks how the steps
     are run; both give the same records.
     """
+    return _batch_rollout(scene, nworld, contacts, active())
+
+
+@functools.lru_cache(maxsize=64)
+def _batch_rollout(scene, nworld: int, contacts: int | None, options):
+    with use(options):
+        return _build_batch_rollout(scene, nworld, contacts, options)
+
+
+def _build_batch_rollout(scene, nworld, contacts, options):
     if contacts is None:
         contacts = scene.contact_budget
     if rollout_mode() == "episode":
@@ -155,7 +162,7 @@ def make_batch_rollout(scene, nworld: int, contacts: int | None = None):
         def by_episode(ctrl) -> Record:
             if ctrl.shape[0] != nworld:
                 raise ValueError(f"this rollout runs {nworld} worlds, got a batch of {ctrl.shape[0]}")
-            return _episode_rollout(scene, nworld, int(ctrl.shape[1]), contacts, world_streams())(ctrl)
+            return _episode_rollout(scene, nworld, int(ctrl.shape[1]), contacts, options)(ctrl)
         return by_episode
     from mujoco import mjx
     m, mx = put_scene(scene)
@@ -171,8 +178,8 @@ def make_batch_rollout(scene, nworld: int, contacts: int | None = None):
     # pointer into the stacked array, at a new address every step; MJX's WARP graph mode keys its
     # CUDA graphs by buffer address, so it captured a new graph at every step: 19.7 ms a step against
     # 0.68 ms at 512 worlds on an H100.
-    # NSMBS_WARP_STEP_IO=in|out|none keeps only one side or neither (to see that recapture). NSMBS_WARP_UNROLL
-    # sets the scan's unroll (scan_unroll).
+    # step_io in|out|none keeps only one side or neither (to see that recapture); unroll sets the
+    # scan's unroll (scan_unroll).
     io, unroll = step_io(), scan_unroll()
 
     def one(ctrl):

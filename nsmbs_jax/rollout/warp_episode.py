@@ -10,7 +10,7 @@ condition, the FFI call's dispatch, the slices of the stacked controls and outpu
 - it copies the call's controls ``[B, N, nu]`` into buffers it keeps, resets its MuJoCo Warp data to
   the scene's start state (``Scene.initial_qpos``) and sets step 0's controls;
 - it runs the steps in chunks of :func:`~nsmbs_jax.rollout.warp_backend.graph_steps` steps
-  (``NSMBS_WARP_GRAPH_STEPS``), each chunk one captured CUDA graph, replayed: for each step
+  (``WarpOptions.graph_steps``), each chunk one captured CUDA graph, replayed: for each step
   ``mujoco_warp.step`` and then one kernel that writes the step's sensor row and overflow flag into
   kept outputs ``[B, N, ...]`` and sets the next step's controls (the step index is read on the
   device, and the chunk's last kernel moves it on), so a step adds one kernel to MuJoCo Warp's;
@@ -19,9 +19,9 @@ condition, the FFI call's dispatch, the slices of the stacked controls and outpu
 Buffers it keeps, not XLA's, are what the graphs read and write, so they are captured once per
 rollout (on the first call) whatever addresses XLA gives later calls. On Warp's CPU device there is no
 graph: the same kernels are launched one by one. The model, sensors, contact and constraint
-budgets, overflow bits and determinism (``NSMBS_WARP_DETERMINISTIC``) are the step rollout's, so the
-two give the same records (``tests/test_warp_backend.py``). It is the default; ``NSMBS_WARP_ROLLOUT=step`` picks the scan.
-``NSMBS_WARP_STREAMS=k`` cuts a call's worlds into ``k`` parts, each with all of the above and, on a GPU,
+budgets, overflow bits and determinism (``WarpOptions.deterministic``) are the step rollout's, so the
+two give the same records (``tests/test_warp_backend.py``). It is the default; ``WarpOptions(rollout="step")`` picks the scan.
+``WarpOptions(streams=k)`` cuts a call's worlds into ``k`` parts, each with all of the above and, on a GPU,
 a CUDA stream of its own (:class:`_Streams`).
 
 No ``from __future__ import annotations``: Warp reads the kernels' and the FFI function's annotations as types.

@@ -1,9 +1,9 @@
 """Raw MuJoCo Warp, nothing of ours: the ceiling that ``nsmbs bench`` compares the ``warp`` backend with.
 
 Imported only by the benchmark (it needs warp-lang). It runs its steps as the episode rollout does
-(``rollout.warp_episode.StepChunks``: chunks of ``NSMBS_WARP_GRAPH_STEPS`` steps, one captured graph
+(``rollout.warp_episode.StepChunks``: chunks of ``WarpOptions.graph_steps`` steps, one captured graph
 each, the next step's controls set by ``next_ctrl`` after each step) and cuts its worlds into the
-same parts (``NSMBS_WARP_STREAMS``), so the ceiling and the default rollout feed MuJoCo Warp the same
+same parts (``WarpOptions.streams``), so the ceiling and the default rollout feed MuJoCo Warp the same
 way, and the ratio between them is what ours adds.
 """
 import mujoco.mjx.third_party.mujoco_warp as mjw
@@ -19,14 +19,14 @@ def raw_warp(scene, ctrl, streams: int | None = None):
     on the plain scene model, made by ``warp_model`` as in the ``warp`` backend: no sensors, nothing of ours; on
     a GPU captured CUDA graphs of chunks of steps, replayed), from the scene's start state. The ceiling
     of the ``warp`` backend, as raw ``mujoco.rollout`` is of ``native``. Its worlds are cut into
-    ``streams`` parts (default: ``NSMBS_WARP_STREAMS``, as the backend cuts them), each with data of
+    ``streams`` parts (default: ``WarpOptions.streams``, as the backend cuts them), each with data of
     its own and, on a GPU, a CUDA stream of its own, run side by side (``warp_episode.interleaved``).
     The first run (compile, capture) happens here."""
     m = warp_model(scene.model)
     nu = ctrl.shape[2]
     mw = mjw.put_model(m)
     mw.opt.warn_overflow = 0
-    mw.opt.deterministic = determinism()  # as the backend runs it (NSMBS_WARP_DETERMINISTIC)
+    mw.opt.deterministic = determinism()  # as the backend runs it (WarpOptions.deterministic)
     budget = scene.contact_budget
     jobs, datas = [], []
     for lo, B in split_worlds(ctrl.shape[0], world_streams() if streams is None else streams):

@@ -6,6 +6,7 @@ import json
 from dataclasses import dataclass, field
 
 from ..errors import InputError
+from ..rollout.warp_options import WarpOptions
 from ..search.config import SearchConfig
 
 
@@ -30,6 +31,11 @@ class RunConfig:
 
     ``sleep`` is MuJoCo's sleeping on the CPU (``SceneOptions.sleep``): an untouched object at rest
     is not simulated, so the native backend runs faster; MJX and Warp run without it either way.
+
+    ``warp`` holds how the warp backend computes (:class:`~nsmbs_jax.rollout.warp_options.WarpOptions`:
+    rollout, graph steps, streams, box-box collider, determinism); other backends ignore it. An
+    ``NSMBS_WARP_*`` variable set in the process overrides its field, and ``config.json`` records
+    both (``warp`` and ``environment``).
     """
 
     robot: str = "kuka_iiwa14"
@@ -48,6 +54,7 @@ class RunConfig:
     checkpoint_every: int = 10
     search: SearchConfig = field(default_factory=SearchConfig)
     vary: dict = field(default_factory=dict)
+    warp: WarpOptions = field(default_factory=WarpOptions)
 
     def __post_init__(self):
         from ..evaluate import BACKENDS
@@ -71,6 +78,8 @@ class RunConfig:
         object.__setattr__(self, "gripper_slot", gripper_slot(get_robot(self.robot), get_object(self.object), self.scene_options()))
         if self.interpolation not in INTERPOLATIONS:
             raise InputError(f"unknown interpolation '{self.interpolation}' (known: {', '.join(INTERPOLATIONS)})")
+        if not isinstance(self.warp, WarpOptions):
+            object.__setattr__(self, "warp", WarpOptions.from_dict(self.warp))
         if self.search.algo != self.algo:
             object.__setattr__(self, "search", dataclasses.replace(self.search, algo=self.algo))
         self._check_vary()
@@ -112,8 +121,9 @@ class RunConfig:
         return self.seeds * len(self.variants())
 
     def to_dict(self) -> dict:
-        d = {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.name != "search"}
+        d = {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.name not in ("search", "warp")}
         d["search"] = self.search.to_dict()
+        d["warp"] = self.warp.to_dict()
         d["vary"] = {n: list(v) for n, v in self.vary.items()}
         return d
 
@@ -133,6 +143,7 @@ class RunConfig:
         if set(s) - sknown:
             raise InputError(f"unknown search config keys: {', '.join(sorted(set(s) - sknown))}")
         s.setdefault("algo", d.get("algo", "nsmbs"))
+        d["warp"] = WarpOptions.from_dict(d.get("warp") or {})
         try:
             return cls(search=SearchConfig(**s), **d)
         except TypeError as exc:
@@ -147,9 +158,10 @@ class RunConfig:
         return cls.from_dict(d)
 
     @classmethod
-    def from_file(cls, path: str, search: dict | None = None, **overrides) -> "RunConfig":
-        """The config in a TOML or JSON file; ``overrides`` (top-level fields) and ``search``
-        (:class:`SearchConfig` fields) that are not ``None`` replace the file's values."""
+    def from_file(cls, path: str, search: dict | None = None, warp: dict | None = None, **overrides) -> "RunConfig":
+        """The config in a TOML or JSON file; ``overrides`` (top-level fields), ``search``
+        (:class:`SearchConfig` fields) and ``warp`` (:class:`WarpOptions` fields) that are not ``None``
+        replace the file's values."""
         import tomllib
         try:
             with open(path, "rb") as fh:
@@ -164,4 +176,7 @@ class RunConfig:
         search = {k: v for k, v in (search or {}).items() if v is not None}
         if search and isinstance(d.get("search") or {}, dict):  # (a malformed one is from_dict's error)
             d["search"] = {**(d.get("search") or {}), **search}
+        warp = {k: v for k, v in (warp or {}).items() if v is not None}
+        if warp and isinstance(d.get("warp") or {}, dict):
+            d["warp"] = {**(d.get("warp") or {}), **warp}
         return cls.from_dict(d)

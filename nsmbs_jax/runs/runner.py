@@ -328,8 +328,10 @@ def _open(config, out_dir, resume, overwrite, generations):
 
 
 def _pack_key(config: RunConfig, backend: str):
-    """Runs with equal keys share one evaluator: same scene, physics options, backend and threads."""
-    return (config.robot, config.object, backend, config.threads, config.interpolation, config.scene_options())
+    """Runs with equal keys share one evaluator: same scene, physics options, backend, threads and,
+    on warp, warp options."""
+    return (config.robot, config.object, backend, config.threads, config.interpolation, config.scene_options(),
+            config.warp if backend == "warp" else None)
 
 
 def run(config: RunConfig, out_dir: str, *, resume: bool = False, overwrite: bool = False, progress: bool = True,
@@ -345,11 +347,17 @@ def run(config: RunConfig, out_dir: str, *, resume: bool = False, overwrite: boo
     return _run_pack([(config, out_dir, resume)], progress=progress, at_most=at_most, t_call=t_call)[0]
 
 
-def _run_pack(items, *, progress=True, at_most=None, t_call=None, deadline=None):
+def _run_pack(items, **kw):
     """Runs ``items`` ([(config, out_dir, resume)], all of one :func:`_pack_key`) as one pack: every
     generation the children of all of them are evaluated as one batch. Returns their summaries.
     ``deadline`` (a ``time.time()``): no chunk starts after it; the runs stop with a checkpoint, as
-    on a stop signal."""
+    on a stop signal. The warp backend's rollouts are built with the runs' ``warp`` options."""
+    from ..rollout.warp_options import use
+    with use(items[0][0].warp):
+        return _pack_loop(items, **kw)
+
+
+def _pack_loop(items, *, progress=True, at_most=None, t_call=None, deadline=None):
     from ..evaluate import default_backend, make_evaluator
     from ..search import make_search
     from ..search.pack import Pack

@@ -1,4 +1,5 @@
-"""The algorithm interface: ask (make children) and tell (score, archive, select), pure functions."""
+"""The algorithm interface: ask (make children) and tell (score, archive, select; returns the new
+state and the generation's metrics), pure functions."""
 from __future__ import annotations
 
 import jax
@@ -13,10 +14,11 @@ from ..state import Population, SearchState
 
 
 class Algorithm:
-    """Subclasses override :meth:`tell` (and :meth:`ask` when children are not parents' variants).
+    """Subclasses override :meth:`update` (and :meth:`ask` when children are not parents' variants).
 
     The loop only calls ``init_genomes``, ``init``, ``ask`` and ``tell``: adding an algorithm means
-    adding a module that registers a subclass in ``ALGORITHMS``.
+    adding a module that registers a subclass in ``ALGORITHMS``. ``tell`` is ``update`` followed by
+    :meth:`metrics`: ``state, metrics = algo.tell(state, children, outcome)``.
     """
 
     name = "base"
@@ -53,8 +55,24 @@ class Algorithm:
         children = vary(kv, parents, h.p_crossover, h.sigma, h.p_gene)
         return state.replace(key=key), children
 
-    def tell(self, state: SearchState, children, outcome) -> SearchState:
+    def tell(self, state: SearchState, children, outcome):
+        """(state after the generation, its :meth:`metrics`)."""
+        state = self.update(state, children, outcome)
+        return state, self.metrics(state, outcome)
+
+    def update(self, state: SearchState, children, outcome) -> SearchState:
+        """The state after scoring, archiving and selecting among ``children`` with their ``outcome``."""
         raise NotImplementedError
+
+    def metrics(self, state: SearchState, outcome) -> dict:
+        """The generation in numbers, a pytree of int32 scalars: ``generation``, ``evaluations`` and
+        ``successes`` so far (the initial population's included), this generation's children that
+        grasped (``generation_successes``) and that touched the object (``generation_touched``),
+        and the novelty archive's insertions so far (``archive_count``)."""
+        return {"generation": state.generation, "evaluations": state.evaluations, "successes": state.successes,
+                "generation_successes": jnp.sum(outcome.success).astype(jnp.int32),
+                "generation_touched": jnp.sum(outcome.touched).astype(jnp.int32),
+                "archive_count": state.archive.count}
 
     def count(self, state: SearchState, outcome) -> SearchState:
         return state.replace(generation=state.generation + 1,

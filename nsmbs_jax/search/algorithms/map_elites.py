@@ -69,6 +69,6 @@ class MapElites(Algorithm):
         parents = jnp.where(g["filled"].any(), g["genomes"][idx], jax.random.uniform(kp, (self.cfg.lam, self.genome_size), minval=-1, maxval=1))
         return state.replace(key=key), gaussian_mutation(km, parents, state.hyper.sigma, state.hyper.p_gene)
 
-    def tell(self, state, children, outcome):
+    def update(self, state, children, outcome):
         grid = self.insert(state.extra, children, outcome.components, outcome.masks, outcome.energy)
         return self.count(state.replace(extra=grid), outcome)

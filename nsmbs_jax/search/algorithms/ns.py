@@ -20,7 +20,7 @@ def concatenated(desc, masks):
 class NS(Algorithm):
     name = "ns"
 
-    def tell(self, state, children, outcome):
+    def update(self, state, children, outcome):
         key, ka, ks = jax.random.split(state.key, 3)
         group = merged(state, children, outcome)
         d, ok = concatenated(group.desc, group.masks)

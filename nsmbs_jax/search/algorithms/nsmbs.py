@@ -29,7 +29,7 @@ class NSMBS(Algorithm):
         keep = jnp.array([c in self.components for c in range(4)])
         return masks & keep[None]
 
-    def tell(self, state, children, outcome):
+    def update(self, state, children, outcome):
         key, ka, ks = jax.random.split(state.key, 3)
         group = merged(state, children, outcome)
         nov = self.novelty(state, group)

@@ -17,7 +17,7 @@ class RandomSearch(Algorithm):
         key, k = jax.random.split(state.key)
         return state.replace(key=key), uniform_genomes(k, self.cfg.lam, self.genome_size)
 
-    def tell(self, state, children, outcome):
+    def update(self, state, children, outcome):
         return self.count(state, outcome)
 
 
@@ -26,7 +26,7 @@ class RandomEA(Algorithm):
 
     name = "random-ea"
 
-    def tell(self, state, children, outcome):
+    def update(self, state, children, outcome):
         key, ks = jax.random.split(state.key)
         group = merged(state, children, outcome)
         idx = random_select(ks, group.genomes.shape[0], self.cfg.mu)
