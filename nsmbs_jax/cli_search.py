@@ -51,7 +51,8 @@ def _run_config(args):
         over["sleep"] = False
     if args.vary:
         over["vary"] = _parse_vary(args.vary)
-    s = {k: getattr(args, k) for k in ("mu", "lam", "k", "archive_add") if getattr(args, k) is not None}
+    from .search.config import FIELD_HELP as SEARCH_HELP
+    s = {k: getattr(args, k) for k in SEARCH_HELP if getattr(args, k) is not None}
     w = {k: getattr(args, "warp_" + k) for k in FIELD_HELP if getattr(args, "warp_" + k) is not None}
     if args.config:
         return RunConfig.from_file(args.config, search=s, warp=w, **over)
@@ -244,11 +245,10 @@ def add_commands(sub):
     s.add_argument("--generations", type=int, help=f"generations after the initial population (default {run_d['generations']})")
     s.add_argument("--backend", help=BACKEND_HELP)
     s.add_argument("--threads", type=int, help="native: C threads (default: all cores)")
-    s.add_argument("--mu", type=int, help=f"population size (default {search_d['mu']})")
-    s.add_argument("--lam", type=int, help=f"children per generation (default {search_d['lam']})")
-    s.add_argument("--k", type=int, help=f"nearest neighbours of the novelty (default {search_d['k']})")
-    s.add_argument("--archive-add", type=int, dest="archive_add",
-                   help="children added to the novelty archive each generation (default 10; at most --lam)")
+    from .search.config import FIELD_HELP as SEARCH_HELP
+    for name, text in SEARCH_HELP.items():
+        s.add_argument("--" + name.replace("_", "-"), dest=name, type=type(search_d[name]),
+                       metavar=name.upper(), help=f"{text} (default {search_d[name]})")
     s.add_argument("--checkpoint-every", type=int, dest="checkpoint_every",
                    help=f"generations between checkpoints (default {run_d['checkpoint_every']})")
     s.add_argument("--solver", nargs=2, type=int, metavar=("ITER", "LS"),

@@ -158,6 +158,21 @@ def test_solver_and_sleep_flags_set_the_physics():
     assert _run_config(p.parse_args(["run"])).sleep is True
 
 
+def test_every_search_field_is_a_run_flag():
+    import argparse
+    import dataclasses
+
+    from nsmbs_jax.cli_search import _run_config, add_commands
+    from nsmbs_jax.search import SearchConfig
+    p = argparse.ArgumentParser()
+    add_commands(p.add_subparsers())
+    want = dict(mu=40, lam=20, k=7, p_crossover=0.5, sigma=0.05, p_gene=0.1, archive_size=300, archive_add=3, me_cells=64)
+    assert set(want) == {f.name for f in dataclasses.fields(SearchConfig)} - {"algo"}
+    flags = [x for k, v in want.items() for x in ("--" + k.replace("_", "-"), str(v))]
+    got = _run_config(p.parse_args(["run", "--algo", "ns"] + flags)).search
+    assert {k: getattr(got, k) for k in want} == want and got.algo == "ns"
+
+
 def test_search_flags_win_over_a_config_file(tmp_path):
     import argparse
 

@@ -6,6 +6,20 @@ from dataclasses import dataclass, fields
 from ..errors import InputError
 
 
+#: one line per :class:`SearchConfig` field but ``algo``, for the command line (``nsmbs run --<field>``)
+FIELD_HELP = {
+    "mu": "population size",
+    "lam": "children per generation",
+    "k": "nearest neighbours of the novelty (smaller than mu)",
+    "p_crossover": "probability that a child comes from two-point crossover, else mutation",
+    "sigma": "Gaussian mutation step",
+    "p_gene": "probability that a mutation changes a gene",
+    "archive_size": "novelty archive capacity",
+    "archive_add": "children added to the novelty archive each generation (at most lam)",
+    "me_cells": "MAP-Elites CVT cells",
+}
+
+
 @dataclass(frozen=True)
 class SearchConfig:
     """Sizes and rates of one search; shape-determining fields are static under jit.
