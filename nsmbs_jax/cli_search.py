@@ -44,7 +44,7 @@ def _run_config(args):
 
     over = dict(robot=args.robot, object=args.object, algo=args.algo, seeds=args.seeds, seed=args.seed,
                 generations=args.generations, backend=args.backend, threads=args.threads,
-                checkpoint_every=args.checkpoint_every, gripper_slot=args.gripper_slot)
+                checkpoint_every=args.checkpoint_every, gripper_slot=args.gripper_slot, interpolation=args.interpolation)
     if args.solver:
         over.update(iterations=args.solver[0], ls_iterations=args.solver[1])
     if args.no_sleep:
@@ -256,6 +256,10 @@ def add_commands(sub):
                         "13 of the 14 fixture grasps: benchmarks/RESULTS.md)")
     s.add_argument("--gripper-slot", type=int, dest="gripper_slot", metavar="SLOT",
                    help=GRIPPER_SLOT_HELP)
+    from .policy import INTERPOLATIONS
+    s.add_argument("--interpolation", choices=INTERPOLATIONS,
+                   help="joint targets between the genome's waypoints: cubic, or quadratic-spline (the authors' "
+                        f"scipy quadratic through the same knots) (default {run_d['interpolation']})")
     s.add_argument("--no-sleep", action="store_true", dest="no_sleep",
                    help="native: simulate a resting, untouched object at every step (MuJoCo's sleeping off; slower, same outcomes on the fixtures)")
     s.add_argument("--vary", action="append", metavar="NAME=V1,V2",

@@ -156,6 +156,8 @@ def test_solver_and_sleep_flags_set_the_physics():
     assert _run_config(p.parse_args(["run"])).iterations == 20
     assert _run_config(p.parse_args(["run", "--no-sleep"])).sleep is False
     assert _run_config(p.parse_args(["run"])).sleep is True
+    assert _run_config(p.parse_args(["run", "--interpolation", "quadratic-spline"])).interpolation == "quadratic-spline"
+    assert _run_config(p.parse_args(["run"])).interpolation == "cubic"
 
 
 def test_every_search_field_is_a_run_flag():
