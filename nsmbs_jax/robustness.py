@@ -277,6 +277,7 @@ def robustness(run_dir, trials: int = 32, seed: int = 0, sample: int | None = No
     ``trial_dyaw`` [trials], ``trial_friction`` [trials, 3], ``trial_mass`` [trials],
     ``trial_actuator`` [trials, nu], ``trial_target`` [trials, n_dof]) and ``robustness.json`` (the
     settings, the mean, the share at or above 0.5 and 0.8, and per mug style); returns the summary.
+    The run's physics options and, on warp, its ``warp`` options (``config.json``) hold for the trials.
     Deterministic for a given seed on the CPU. Episodes run ``batch`` at a time (default
     :data:`BATCH`: 512 on the native backend; 16,384 worlds on warp, where a call of fewer worlds
     costs about as much as a full one, ``benchmarks/RESULTS.md``).
@@ -310,24 +311,26 @@ def robustness(run_dir, trials: int = 32, seed: int = 0, sample: int | None = No
         index = np.sort(np.asarray(jax.random.choice(k_sample, n_all, (sample,), replace=False)))
     else:
         index = np.arange(n_all)
-    ev = make_evaluator(cfg["robot"], cfg["object"], backend, threads=threads or cfg.get("threads"),
-                        interpolation=cfg.get("interpolation", "cubic"), options=scene_options(cfg))
-    draws = draw(k_draw, perturbation, trials, ev.scene.model.nu, ev.scene.n_dof)
-    per = max(1, batch // trials)  # entries a batch
-    runner = TrialRunner(ev, draws) if backend == "native" else WarpTrialRunner(ev, draws, entries=min(per, len(index)))
-    wins = np.zeros((len(index), trials), bool)
-    t0 = time.perf_counter()
-    bar = None
-    if progress:
-        from tqdm import tqdm
-        bar = tqdm(total=len(index), desc=f"robustness {cfg['robot']}/{cfg['object']}", unit="entry")
-    for i in range(0, len(index), per):
-        rows = index[i:i + per]
-        wins[i:i + len(rows)], _ = runner.outcomes(rep["genome"][rows].astype(np.float64))
+    from .rollout.warp_options import WarpOptions, use
+    with use(WarpOptions.from_dict(cfg.get("warp") or {})):  # the run's warp options, as it ran
+        ev = make_evaluator(cfg["robot"], cfg["object"], backend, threads=threads or cfg.get("threads"),
+                            interpolation=cfg.get("interpolation", "cubic"), options=scene_options(cfg))
+        draws = draw(k_draw, perturbation, trials, ev.scene.model.nu, ev.scene.n_dof)
+        per = max(1, batch // trials)  # entries a batch
+        runner = TrialRunner(ev, draws) if backend == "native" else WarpTrialRunner(ev, draws, entries=min(per, len(index)))
+        wins = np.zeros((len(index), trials), bool)
+        t0 = time.perf_counter()
+        bar = None
+        if progress:
+            from tqdm import tqdm
+            bar = tqdm(total=len(index), desc=f"robustness {cfg['robot']}/{cfg['object']}", unit="entry")
+        for i in range(0, len(index), per):
+            rows = index[i:i + per]
+            wins[i:i + len(rows)], _ = runner.outcomes(rep["genome"][rows].astype(np.float64))
+            if bar is not None:
+                bar.update(len(rows))
         if bar is not None:
-            bar.update(len(rows))
-    if bar is not None:
-        bar.close()
+            bar.close()
     seconds = time.perf_counter() - t0
     succ = wins.sum(1).astype(np.int32)
     score = (succ / trials).astype(np.float32)

@@ -229,3 +229,30 @@ def test_warp_trials_refuse_a_mass_range(tmp_path):
         rb.robustness(str(tmp_path), perturbation=PRESETS["wide"], backend="warp", progress=False)
     with pytest.raises(InputError, match="native or the warp backend, not 'mjx'"):
         rb.robustness(str(tmp_path), backend="mjx", progress=False)
+
+
+def test_trials_run_with_the_runs_warp_options(scored_run, tmp_path, monkeypatch, capsys):
+    """The run's recorded ``warp`` options hold while the trials' rollouts are built; a malformed
+    entry there is one line and exit 2."""
+    import shutil
+
+    from nsmbs_jax import robustness as rb
+    from nsmbs_jax.cli import main
+    from nsmbs_jax.rollout.warp_options import WarpOptions, active
+    d = tmp_path / "r"
+    shutil.copytree(scored_run, d)
+    cfg = json.load(open(d / "config.json"))
+    json.dump({**cfg, "warp": {"streams": 3, "box_box": "gjk"}}, open(d / "config.json", "w"))
+    seen = []
+
+    class Spy(rb.TrialRunner):
+        def __init__(self, *a, **k):
+            seen.append(active())
+            super().__init__(*a, **k)
+    monkeypatch.setattr(rb, "TrialRunner", Spy)
+    rb.robustness(str(d), trials=2, progress=False, backend="native")
+    assert seen == [WarpOptions(streams=3, box_box="gjk")] and active() == WarpOptions()
+    json.dump({**cfg, "warp": {"stream": 3}}, open(d / "config.json", "w"))
+    assert main(["robustness", str(d), "--trials", "2", "--backend", "native"]) == 2
+    err = capsys.readouterr().err
+    assert "unknown warp option keys: stream" in err and len(err.strip().splitlines()) == 1
