@@ -56,7 +56,7 @@ class Search:
         self._init_genomes = jax.jit(jax.vmap(a.init_genomes))
         self._init = jax.jit(jax.vmap(a.init))
         self._ask = jax.jit(jax.vmap(a.ask))
-        self._tell = jax.jit(jax.vmap(lambda s, c, o: a.tell(s, c, o)[0]))  # records come from the outcomes
+        self._tell = jax.jit(jax.vmap(a.update))  # tell without its metrics: records come from the outcomes
         self.pure = bool(getattr(self.evaluate, "jittable", False))  # evaluated inside the jit
         self.mesh = None
         if self.pure:
@@ -113,7 +113,7 @@ class Search:
     def _pure_step(self, states):
         states, children = jax.vmap(self.algo.ask)(states)
         out = self._eval(children)
-        return jax.vmap(self.algo.tell)(states, children, out)[0], children, out
+        return jax.vmap(self.algo.update)(states, children, out), children, out
 
     def _pure_scan(self, states, n: int):
         def body(s, _):

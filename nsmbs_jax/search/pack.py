@@ -64,7 +64,7 @@ class Pack:
         vmapped ask and tell, else with each member's jitted ones around one host evaluation."""
         if self.pure:
             ask = [jax.vmap(self.searches[i].algo.ask) for i in idx]
-            tell = [jax.vmap(lambda s, c, o, _a=self.searches[i].algo: _a.tell(s, c, o)[0]) for i in idx]
+            tell = [jax.vmap(self.searches[i].algo.update) for i in idx]
         else:
             ask = [self.searches[i]._ask for i in idx]
             tell = [self.searches[i]._tell for i in idx]

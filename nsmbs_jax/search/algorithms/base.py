@@ -16,9 +16,9 @@ from ..state import Population, SearchState
 class Algorithm:
     """Subclasses override :meth:`update` (and :meth:`ask` when children are not parents' variants).
 
-    The loop only calls ``init_genomes``, ``init``, ``ask`` and ``tell``: adding an algorithm means
-    adding a module that registers a subclass in ``ALGORITHMS``. ``tell`` is ``update`` followed by
-    :meth:`metrics`: ``state, metrics = algo.tell(state, children, outcome)``.
+    The loop only calls ``init_genomes``, ``init``, ``ask`` and ``update`` (its records come from the
+    outcomes): adding an algorithm means adding a module that registers a subclass in ``ALGORITHMS``.
+    ``tell`` is ``update`` followed by :meth:`metrics`: ``state, metrics = algo.tell(state, children, outcome)``.
     """
 
     name = "base"
