@@ -2,7 +2,8 @@
 
 A genome ``theta`` in [-1, 1]^(3 n + 1) holds three joint-space waypoints and one gripper gene ``g``.
 The commanded targets are rate-limited to the robot's joint speed caps, then the gripper command
-switches from open to closed at ``t_grasp = floor((g + 1) / 2 * T)`` and never reopens. After T the
+switches from open to closed at ``t_grasp = floor((g + 1) / 2 * T)`` and never reopens (moving at
+most at the gripper's speed cap, where it has one). After T the
 arm is frozen at its last command and the gripper stays closed for the extra hold second.
 
 Each arm servo's command leads its target by ``kv / kp`` times the target's rate: a position servo's
@@ -40,6 +41,7 @@ class PolicyParams:
     interpolation: str = "cubic"
     spline_basis: np.ndarray | None = None  # [T, 4] (quadratic-spline only, :func:`quadratic_spline_basis`)
     lead: np.ndarray | None = None  # [n] velocity lead of the servo commands (s): the arm servos' kv / kp
+    grip_vmax: float | None = None  # cap on the gripper command's speed (units a second), None: it jumps
 
     @classmethod
     def from_scene(cls, scene, interpolation: str = "cubic") -> "PolicyParams":
@@ -54,7 +56,7 @@ class PolicyParams:
                    n_hold=scene.n_hold, ctrl_base=scene.ctrl_open, arm_act=scene.arm_act, grip_act=scene.grip_act,
                    grip_open=np.array(r.gripper.open, float), grip_closed=scene.ctrl_closed_grip,
                    interpolation=interpolation, spline_basis=basis,
-                   lead=np.asarray(r.arm_kv, float) / np.asarray(r.arm_kp, float))
+                   lead=np.asarray(r.arm_kv, float) / np.asarray(r.arm_kp, float), grip_vmax=r.gripper.speed)
 
     @property
     def n_dof(self) -> int:
@@ -149,6 +151,8 @@ def controls(theta, p: PolicyParams):
     k = jnp.arange(p.n_steps + p.n_hold)
     closed = (k >= tg)[:, None]
     grip = jnp.where(closed, jnp.asarray(p.grip_closed)[None], jnp.asarray(p.grip_open)[None])
+    if p.grip_vmax is not None:
+        grip = rate_limit(grip, jnp.asarray(p.grip_open, grip.dtype), p.grip_vmax * p.dt)
     ctrl = jnp.broadcast_to(jnp.asarray(p.ctrl_base), (p.n_steps + p.n_hold, len(p.ctrl_base)))
     ctrl = ctrl.at[:, p.arm_act].set(q_cmd).at[:, p.grip_act].set(grip)
     return ctrl, tg

@@ -35,8 +35,11 @@ def ref_controls(theta, p):
     tg = int(np.clip(np.floor((theta[-1] + 1) / 2 * T), 0, T))
     ctrl = np.tile(p.ctrl_base, (T + p.n_hold, 1))
     ctrl[:, p.arm_act] = cmd
+    g = np.array(p.grip_open, float)
     for k in range(T + p.n_hold):
-        ctrl[k, p.grip_act] = p.grip_closed if k >= tg else p.grip_open
+        want = p.grip_closed if k >= tg else p.grip_open
+        g = want if p.grip_vmax is None else g + np.clip(want - g, -p.grip_vmax * p.dt, p.grip_vmax * p.dt)
+        ctrl[k, p.grip_act] = g
     return ctrl, tg
 
 
@@ -81,6 +84,24 @@ def test_rate_limit_and_gripper_never_reopens(params):
     assert first == int(np.floor(0.25 * params.n_steps))
     # the hold second: arm frozen at its last command, gripper closed
     assert np.allclose(ctrl[params.n_steps:, params.arm_act], ctrl[params.n_steps - 1, params.arm_act])
+
+
+@settings(max_examples=4, deadline=None)
+@given(st.integers(0, 2**31 - 1))
+def test_baxter_fingers_close_at_their_speed_cap(seed):
+    """Baxter's finger command moves from open to closed at 0.65 m/s (the reference motors'
+    maxVelocity), the slow NumPy reference step by step; it is closed 0.032 s after t_grasp."""
+    p = PolicyParams.from_scene(build_scene("baxter", "cube"))
+    assert p.grip_vmax == 0.65
+    th = np.random.default_rng(seed).uniform(-1, 1, 3 * p.n_dof + 1)
+    ctrl, tg = controls(jnp.asarray(th), p)
+    rc, _ = ref_controls(th, p)
+    g = np.asarray(ctrl)[:, p.grip_act]
+    np.testing.assert_allclose(g, rc[:, p.grip_act], atol=1e-6)
+    assert (np.abs(np.diff(g, axis=0)) <= 0.65 * p.dt + 1e-7).all()
+    if int(tg) + 8 < len(g):
+        np.testing.assert_allclose(g[int(tg) + 7], p.grip_closed, atol=1e-7)  # 0.0208 m / (0.65 m/s x 5 ms) steps
+        assert not np.allclose(g[int(tg)], p.grip_closed)
 
 
 def test_waypoints_are_reached_without_speed_cap(params):

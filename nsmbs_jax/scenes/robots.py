@@ -23,7 +23,10 @@ BULLET_FRICTION = 0.5
 
 @dataclass(frozen=True)
 class GripperSpec:
-    """One gripper command drives every joint listed, linearly from ``open`` (g=0) to ``closed`` (g=1)."""
+    """One gripper command drives every joint listed, linearly from ``open`` (g=0) to ``closed`` (g=1).
+
+    ``speed`` caps how fast the command moves between the two (m/s or rad/s per joint; None: it
+    jumps): the reference's position motors move their joints at most at their ``maxVelocity``."""
 
     joints: tuple[str, ...]
     open: tuple[float, ...]
@@ -32,6 +35,7 @@ class GripperSpec:
     force: float  # actuator force (or torque) limit per joint
     kv: float = 0.0  # servo damping per joint
     armature: float | None = None  # reflected inertia per joint (None: the scene's default)
+    speed: float | None = None  # cap on the commanded joint speed (None: no cap)
 
 
 @dataclass(frozen=True)
@@ -183,7 +187,7 @@ ROBOTS: dict[str, RobotSpec] = {
         # to squeeze with it: 20 N at 1 cm short of closed (pybullet's position motor pushes up to the limit)
         gripper=GripperSpec(joints=("l_gripper_l_finger_joint", "l_gripper_r_finger_joint"),
                             open=(0.020833, 0.020833), closed=(0.0, 0.0), kp=2000.0, kv=10.0, force=100.0,
-                            armature=0.05),
+                            armature=0.05, speed=0.65),  # 0.65 m/s: the URDF's velocity, the motors' maxVelocity
         finger_slots=FingerSlots(fingers=("l_gripper_l_finger", "l_gripper_r_finger"), count=4, pitch=0.0095,
                                  urdf_slot=3, default=3),
         link_friction={"l_gripper_l_finger_tip": 1.0, "l_gripper_r_finger_tip": 1.0},  # change_dynamics
