@@ -1,17 +1,17 @@
-"""The same random genomes in the authors' pybullet Baxter environment and in ours: how often each
-touches and grasps the object, and how often the reference stops an episode at a self-collision.
+"""The same random genomes in the authors' pybullet Baxter or Kuka environment and in ours: how often
+each touches and grasps the object, and how often the reference stops an episode at a self-collision.
 
 The reference side needs the authors' repository (``aamorel/grab-babling``, branch ``yakumo``, its
-``gym-grabbing`` folder) and a Python with pybullet 3.2.7, numpy, scipy, pyquaternion and torch
-(imported by their package, unused here); it is not a dependency of nsmbs_jax. Their environment
-imports gym, scikit-learn and stable-baselines3 for learning code no episode runs: empty stand-ins
-are put in their place. Three visual meshes their repository stores outside git (the Baxter torso and
+``gym-grabbing`` folder) and a Python with pybullet 3.2.7, numpy, scipy and pyquaternion; it is not a
+dependency of nsmbs_jax. Their environment imports gym, scikit-learn, stable-baselines3 and torch for
+learning code no episode runs: empty stand-ins are put in their place (torch's only where it is not
+installed). Three visual meshes their repository stores outside git (the Baxter torso and
 pedestal, the gripper with fingers, the gamepad's visual) may be missing from a checkout: pybullet
 refuses a URDF with a missing visual mesh, so give one with ``--mesh-stand-in FILE`` (any mesh; it
 is drawn, never collided).
 
     # 1. genomes (uniform in [-1, 1], rounded to 3 decimals as their evaluation does; or --near OBJECT:
-    #    the object's known grasp and its neighbours)
+    #    the object's known grasp and its neighbours); every step takes --robot baxter (default) or kuka_iiwa14
     python benchmarks/reference_side_by_side.py genomes --n 400 --seed 0 -o g.npy
     # 2. the reference, with the pybullet Python
     PYBULLET_PYTHON benchmarks/reference_side_by_side.py reference --grab GRAB --object cube -g g.npy -o ref_cube.json
@@ -23,8 +23,8 @@ is drawn, never collided).
     PYBULLET_PYTHON benchmarks/reference_side_by_side.py track --grab GRAB -g g.npy --index 0 3 -o track.json
     python benchmarks/reference_side_by_side.py track-compare track.json -g g.npy
 
-Reference episodes follow their evaluation (``applynoveltygrasping.py``: 200 control steps of 10
-Bullet steps, their quadratic keypoint controller started from the joint state, the gripper closed
+Reference episodes follow their evaluation (``applynoveltygrasping.py``: Baxter 200 control steps of 10
+Bullet steps, Kuka 2000 of one, their quadratic keypoint controller started from the joint state, the gripper closed
 from the gripper gene's step on): touched = a contact of the object with one of their contact links
 at any step; self-collision = a robot-robot contact outside their exclusion list, which ends the
 episode; grasped = their success test (no object-table, object-floor or robot-table contact, a
@@ -60,6 +60,10 @@ def _stand_ins():
     stub("gym", Env=object, GoalEnv=object, spaces=spaces)
     stub("sklearn")
     stub("sklearn.cluster", KMeans=object)
+    try:  # used only inside their learning classes' methods
+        import torch  # noqa: F401
+    except ImportError:
+        stub("torch")
     for name in ("stable_baselines3", "stable_baselines3.common"):
         stub(name)
     stub("stable_baselines3.common.torch_layers", create_mlp=None)
@@ -70,7 +74,11 @@ def _stand_ins():
         "MultiCategoricalDistribution", "BernoulliDistribution", "StateDependentNoiseDistribution")})
 
 
-def _reference_env(grab: str, obj: str):
+#: the reference's episode per robot (applynoveltygrasping.py): control steps, Bullet steps a control step
+EPISODE = {"baxter": (200, 10), "kuka_iiwa14": (2000, 1)}
+
+
+def _reference_env(grab: str, obj: str, robot: str = "baxter"):
     envs = os.path.join(grab, "gym-grabbing", "gym_grabbing", "envs")
     if not os.path.isdir(envs):
         raise SystemExit(f"no gym-grabbing/gym_grabbing/envs under {grab}")
@@ -78,10 +86,14 @@ def _reference_env(grab: str, obj: str):
     for name, path in (("gym_grabbing", os.path.dirname(envs)), ("gym_grabbing.envs", envs)):
         m = types.ModuleType(name)
         m.__path__ = [path]  # the packages' __init__ would import every robot (qibullet for Pepper)
+        m.__file__ = os.path.join(path, "__init__.py")  # Kuka's environment finds its files from it
         sys.modules[name] = m
-    from gym_grabbing.envs.baxter_grasping import BaxterGrasping
     from gym_grabbing.envs.utils import InterpolateKeyPointsGrip
-    return BaxterGrasping(obj=obj, fixed_arm=False, steps_to_roll=10), InterpolateKeyPointsGrip
+    if robot == "kuka_iiwa14":
+        from gym_grabbing.envs.kuka_grasping import KukaGrasping
+        return KukaGrasping(obj=obj, steps_to_roll=EPISODE[robot][1]), InterpolateKeyPointsGrip
+    from gym_grabbing.envs.baxter_grasping import BaxterGrasping
+    return BaxterGrasping(obj=obj, fixed_arm=False, steps_to_roll=EPISODE[robot][1]), InterpolateKeyPointsGrip
 
 
 def _link(env, i):
@@ -120,102 +132,156 @@ def cmd_genomes(a):
     rng = np.random.default_rng(a.seed)
     if a.near:  # neighbours of a known grasp: the pipelines' grasp physics, not only their arms
         fx = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "fixtures", "grasps.json")
-        good = np.array(json.load(open(fx))[f"baxter/{a.near}"]["good"])
-        g = np.clip(good + rng.normal(0, a.sigma, (a.n, 22)), -1, 1)
+        good = np.array(json.load(open(fx))[f"{a.robot}/{a.near}"]["good"])
+        g = np.clip(good + rng.normal(0, a.sigma, (a.n, len(good))), -1, 1)
         g[0] = good
         g = np.round(g, 3)
     else:
-        g = np.round(rng.uniform(-1, 1, (a.n, 22)), 3)
+        g = np.round(rng.uniform(-1, 1, (a.n, 22)), 3)  # 3 x 7 joints + the gripper gene, both robots
     np.save(a.output, g)
     print(f"wrote {a.output}: {g.shape}")
 
 
+def _mesh_stand_ins(grab, stand_in):
+    """``stand_in`` copied where a visual mesh of theirs with its extension is missing."""
+    if not stand_in:
+        return
+    base = os.path.join(grab, "gym-grabbing", "gym_grabbing", "envs")
+    for rel in ("robots/baxter_description/meshes/torso/base_link.DAE", "robots/baxter_description/meshes/base/PEDESTAL.DAE",
+                "robots/baxter_description/meshes/electric_gripper/electric_gripper_w_fingers.DAE",
+                "objects/dualshock/dualshock_4.obj"):
+        p = os.path.join(base, rel)
+        if not os.path.exists(p) and os.path.splitext(p)[1].lower() == os.path.splitext(stand_in)[1].lower():
+            import shutil
+            shutil.copyfile(stand_in, p)
+
+
 def cmd_reference(a):
-    if a.mesh_stand_in:
-        base = os.path.join(a.grab, "gym-grabbing", "gym_grabbing", "envs")
-        for rel in ("robots/baxter_description/meshes/torso/base_link.DAE", "robots/baxter_description/meshes/base/PEDESTAL.DAE",
-                    "robots/baxter_description/meshes/electric_gripper/electric_gripper_w_fingers.DAE",
-                    "objects/dualshock/dualshock_4.obj"):
-            p = os.path.join(base, rel)
-            if not os.path.exists(p) and os.path.splitext(p)[1].lower() == os.path.splitext(a.mesh_stand_in)[1].lower():
-                import shutil
-                shutil.copyfile(a.mesh_stand_in, p)
+    _mesh_stand_ins(a.grab, a.mesh_stand_in)
     obj = {"gamepad": "dualshock"}.get(a.object, a.object)
-    env, ctrl = _reference_env(a.grab, obj)
+    env, ctrl = _reference_env(a.grab, obj, a.robot)
     genomes = np.load(a.genomes)
     rows, t0 = [], time.time()
+    n_iter, per = EPISODE[a.robot]
     for k, g in enumerate(genomes):
         env.reset(load="state")
-        rows.append(_reference_episode(env, ctrl, g))
+        rows.append(_reference_episode(env, ctrl, g, n_iter=n_iter, steps_per_action=per))
         if (k + 1) % 50 == 0:
             print(f"{k + 1}/{len(genomes)} episodes, {(k + 1) / (time.time() - t0):.2f} a second", flush=True)
-    _write(a.output, "reference (pybullet, grab-babling yakumo)", a.object, rows, time.time() - t0)
+    _write(a.output, "reference (pybullet, grab-babling yakumo)", a.object, rows, time.time() - t0, a.robot)
 
 
 def cmd_ours(a):
     from nsmbs_jax.evaluate import make_evaluator
     genomes = np.load(a.genomes)
     t0 = time.time()
-    out = make_evaluator("baxter", a.object, "native", threads=a.threads, interpolation="quadratic-spline")(genomes)
+    out = make_evaluator(a.robot, a.object, "native", threads=a.threads, interpolation="quadratic-spline")(genomes)
     # touched: any touch in T, also in an episode marked invalid (ours simulates on after a self-contact)
     rows = [dict(touched=bool(tt >= 0), grasped=bool(s), self_collision=not bool(v), stop_step=-1, touch_step=int(tt))
             for s, v, tt in zip(np.asarray(out.success), np.asarray(out.valid), np.asarray(out.t_touch))]
-    _write(a.output, "nsmbs_jax (native, quadratic-spline)", a.object, rows, time.time() - t0)
+    _write(a.output, "nsmbs_jax (native, quadratic-spline)", a.object, rows, time.time() - t0, a.robot)
 
 
-def _write(path, who, obj, rows, seconds):
+def _write(path, who, obj, rows, seconds, robot):
     summary = {k: float(np.mean([r[k] for r in rows])) for k in ("touched", "grasped", "self_collision")}
     with open(path, "w") as fh:
-        json.dump(dict(pipeline=who, object=obj, n=len(rows), seconds=seconds, share=summary, episodes=rows), fh)
+        json.dump(dict(pipeline=who, robot=robot, object=obj, n=len(rows), seconds=seconds, share=summary,
+                       episodes=rows), fh)
     print(f"wrote {path}: " + ", ".join(f"{k} {100 * v:.2f} %" for k, v in summary.items()))
 
 
 def cmd_track(a):
-    env, ctrl = _reference_env(a.grab, "cube")
+    """Per control step: the endpoint, the 7 arm joints, a self-collision flag, then (``--object``) the
+    gripper's joints, the object's position and whether a contact link touches it."""
+    _mesh_stand_ins(a.grab, a.mesh_stand_in)
+    env, ctrl = _reference_env(a.grab, {"gamepad": "dualshock"}.get(a.object, a.object), a.robot)
     genomes, out = np.load(a.genomes), {}
+    n_iter, _ = EPISODE[a.robot]
     for k in a.index:
         env.reset(load="state")
-        c = ctrl(genomes[k], n_iter=200, genes_per_keypoint=7, nb_keypoints=3, initial=env.get_joint_state(position=True))
+        c = ctrl(genomes[k], n_iter=n_iter, genes_per_keypoint=7, nb_keypoints=3, initial=env.get_joint_state(position=True))
         rows = []
-        for i in range(200):
+        for i in range(n_iter):
             _, _, _, inf = env.step(c.get_action(i))
-            rows.append(list(inf["end effector position"]) + list(inf["joint positions"][:7]) + [bool(inf["autocollision"])])
+            rows.append(list(inf["end effector position"]) + list(inf["joint positions"][:7]) + [bool(inf["autocollision"])]
+                        + list(inf["joint positions"][7:]) + list(inf["object position"]) + [bool(inf["touch"])])
         out[str(k)] = rows
+    if a.robot == "baxter":
+        root = [0.0, -0.8, -0.07483]
+    else:  # the base link's frame: pybullet's base pose is that of its centre of mass
+        com, orn = env.p.getBasePositionAndOrientation(env.robot_id)
+        local = env.p.getDynamicsInfo(env.robot_id, -1)[3]
+        root = list(env.p.multiplyTransforms(com, orn, *env.p.invertTransform(local, (0, 0, 0, 1)))[0])
     with open(a.output, "w") as fh:
-        json.dump(dict(root=[0.0, -0.8, -0.07483], episodes=out), fh)
+        json.dump(dict(robot=a.robot, object=a.object, root=root, episodes=out), fh)
     print(f"wrote {a.output}: {len(out)} episodes")
 
 
+def _subtree(m, root):
+    """The bodies of ``root``'s subtree."""
+    def under(b):
+        while b > 0 and b != root:
+            b = m.body_parentid[b]
+        return b == root
+    return [b for b in range(m.nbody) if under(b)]
+
+
 def cmd_track_compare(a):
-    """Our Baxter's endpoint (``left_gripper``) and arm joints against the reference's at each of its 200
-    control steps, same genome, the authors' interpolation (the reference's world turned into ours:
-    its Baxter faces its +y, its root 0.925 m above the floor)."""
+    """Our endpoint and arm joints against the reference's at each of its control steps, same genome,
+    the authors' interpolation (the reference's world turned into ours: its Baxter faces its +y with its
+    root 0.925 m above the floor; its Kuka stands unrotated). Baxter's endpoint is ``left_gripper``,
+    Kuka's its tool point; for a Kuka track, also the gripper's joints, the object's place and the
+    first touch."""
     import mujoco
     from nsmbs_jax.evaluate import make_evaluator
     ref = json.load(open(a.track))
-    ev = make_evaluator("baxter", "cube", "native", threads=1, interpolation="quadratic-spline")
+    robot, obj = ref.get("robot", "baxter"), ref.get("object", "cube")
+    ev = make_evaluator(robot, obj, "native", threads=1, interpolation="quadratic-spline")
     sc, genomes = ev.scene, np.load(a.genomes)
-    m, body = sc.model, sc.model.body("left_gripper").id
+    m = sc.model
+    body = m.body("left_gripper" if robot == "baxter" else sc.robot.ee_link).id
+    grip_q = [m.jnt_qposadr[m.joint(j).id] for j in sc.robot.gripper.joints]
+    n_iter = EPISODE[robot][0]
     root = np.array(ref["root"])
-    print("| genome | reference self-collides | endpoint distance, mean / max (mm) | joint difference, mean / max (rad) |")
-    print("|---|---|---|---|")
+    kuka = robot != "baxter"
+    print("| genome | reference self-collides | endpoint distance, mean / max (mm) | joint difference, mean / max (rad) |"
+          + (" gripper joints after 1 s, max (rad) | object apart at the end (mm) | first touch, control step: theirs / ours |" if kuka else ""))
+    print("|---|---|---|---|" + ("---|---|---|" if kuka else ""))
     for k, rows in ref["episodes"].items():
         rows = np.array(rows, dtype=float)
         ctrl = np.asarray(ev.controls(genomes[int(k)][None])[0][0])
         d = mujoco.MjData(m)
         sc.reset(d)
-        pos, q = [], []
+        pos, q, g, ob, touch = [], [], [], [], []
+        touch_geoms = set(np.flatnonzero(np.isin(m.geom_bodyid, _subtree(m, sc.touch_root_body)))) if kuka else set()
+        obj_geoms = set(np.flatnonzero(m.geom_bodyid == sc.object_body)) if kuka else set()
         for t in range(sc.n_steps):
             d.ctrl[:] = ctrl[t]
             mujoco.mj_step(m, d)
             pos.append(d.xpos[body].copy())
             q.append(d.qpos[sc.arm_qpos_adr].copy())
-        at = np.minimum(((np.arange(200) + 1) * sc.n_steps) // 200, sc.n_steps) - 1  # the end of each control step
+            if kuka:
+                g.append(d.qpos[grip_q].copy())
+                ob.append(d.xpos[sc.object_body].copy())
+                touch.append(any({int(c.geom1), int(c.geom2)} & touch_geoms and {int(c.geom1), int(c.geom2)} & obj_geoms
+                                 for c in d.contact[:d.ncon]))
+        at = np.clip(((np.arange(n_iter) + 1) * sc.n_steps) // n_iter, 1, sc.n_steps) - 1  # each control step's end
         rel = rows[:, :3] - root
-        theirs = np.stack([rel[:, 1], -rel[:, 0], rel[:, 2] + sc.robot.base_pos[2]], 1)
+        theirs = (np.stack([rel[:, 1], -rel[:, 0], rel[:, 2] + sc.robot.base_pos[2]], 1) if not kuka
+                  else rel + np.array(sc.robot.base_pos))
         e = 1000 * np.linalg.norm(np.array(pos)[at] - theirs, axis=1)
         dq = np.abs(np.array(q)[at] - rows[:, 3:10]).max(1)
-        print(f"| {k} | {'yes' if rows[:, 10].any() else 'no'} | {e.mean():.1f} / {e.max():.1f} | {dq.mean():.3f} / {dq.max():.3f} |")
+        line = f"| {k} | {'yes' if rows[:, 10].any() else 'no'} | {e.mean():.1f} / {e.max():.1f} | {dq.mean():.3f} / {dq.max():.3f} |"
+        if kuka:
+            tg = rows[:, 11:15][:, [0, 2, 1, 3]]  # theirs: left finger, left tip, right finger, right tip
+            dg = np.abs(np.array(g)[at] - tg)[240:].max()  # after the reference's fingers have opened (1 s)
+            o_theirs = rows[-1, 15:18] - root + np.array(sc.robot.base_pos)
+            do = 1000 * np.linalg.norm(np.array(ob)[at[-1]] - o_theirs)
+            t_theirs = int(np.argmax(rows[:, 18])) if rows[:, 18].any() else -1
+            ours_t = np.array(touch)[at]
+            t_ours = int(np.argmax(ours_t)) if ours_t.any() else -1
+            line += f" {dg:.3f} | {do:.1f} | {t_theirs} / {t_ours} |"
+        print(line)
 
 
 def cmd_compare(a):
@@ -225,46 +291,52 @@ def cmd_compare(a):
     pipelines agree genome by genome."""
     res = [json.load(open(p)) for p in a.files]
     pct = lambda k, n: f"{100 * k / n:.2f} % ± {100 * np.sqrt(max(k * (n - k), 0.25 * n) / n ** 3):.2f}" if n else "-"
-    print("| object | pipeline | episodes | self-collision | touched (of the rest) | grasped (of the rest) |")
-    print("|---|---|---|---|---|---|")
-    for r in sorted(res, key=lambda r: (r["object"], r["pipeline"])):
+    print("| robot | object | pipeline | episodes | self-collision | touched (of the rest) | grasped (of the rest) |")
+    print("|---|---|---|---|---|---|---|")
+    for r in sorted(res, key=lambda r: (r.get("robot", "baxter"), r["object"], r["pipeline"])):
         e = r["episodes"]
         sc = sum(x["self_collision"] for x in e)
         rest = [x for x in e if not x["self_collision"]]
-        print(f"| {r['object']} | {r['pipeline']} | {len(e)} | {pct(sc, len(e))} | "
+        print(f"| {r.get('robot', 'baxter')} | {r['object']} | {r['pipeline']} | {len(e)} | {pct(sc, len(e))} | "
               f"{pct(sum(x['touched'] for x in rest), len(rest))} | {pct(sum(x['grasped'] for x in rest), len(rest))} |")
     by = {}
     for r in res:
-        by.setdefault(r["object"], {})["ref" if r["pipeline"].startswith("reference") else "ours"] = r["episodes"]
-    print("\n| object | self-collision in both / reference only / ours only | touched in both / reference only / ours only |")
-    print("|---|---|---|")
+        key = f"{r.get('robot', 'baxter')} | {r['object']}"
+        by.setdefault(key, {})["ref" if r["pipeline"].startswith("reference") else "ours"] = r["episodes"]
+    print("\n| robot | object | self-collision in both / reference only / ours only | touched in both / reference only / ours only "
+          "| grasped in both / reference only / ours only |")
+    print("|---|---|---|---|---|")
     for o, d in sorted(by.items()):
         if len(d) < 2 or len(d["ref"]) != len(d["ours"]):
             continue
         f = lambda k: "{} / {} / {}".format(*(sum(bool(x[k]) == u and bool(y[k]) == v for x, y in zip(d["ref"], d["ours"]))
                                                 for u, v in ((True, True), (True, False), (False, True))))
-        print(f"| {o} | {f('self_collision')} | {f('touched')} |")
+        print(f"| {o} | {f('self_collision')} | {f('touched')} | {f('grasped')} |")
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     sub = ap.add_subparsers(dest="cmd", required=True)
+    robot = dict(choices=list(EPISODE), default="baxter", help="the robot (default baxter)")
     s = sub.add_parser("genomes")
+    s.add_argument("--robot", **robot)
     s.add_argument("--n", type=int, default=400)
     s.add_argument("--seed", type=int, default=0)
     s.add_argument("--near", choices=["cube", "sphere", "mug", "pin", "gamepad"],
-                   help="around this object's known Baxter grasp (tests/fixtures/grasps.json) instead of uniform")
+                   help="around this object's known grasp (tests/fixtures/grasps.json) instead of uniform")
     s.add_argument("--sigma", type=float, default=0.05, help="with --near: the neighbours' Gaussian spread")
     s.add_argument("-o", "--output", required=True)
     s.set_defaults(func=cmd_genomes)
     s = sub.add_parser("reference")
     s.add_argument("--grab", required=True, help="checkout of aamorel/grab-babling (branch yakumo)")
+    s.add_argument("--robot", **robot)
     s.add_argument("--object", required=True, choices=["cube", "sphere", "mug", "pin", "gamepad"])
     s.add_argument("-g", "--genomes", required=True)
     s.add_argument("-o", "--output", required=True)
     s.add_argument("--mesh-stand-in", help="a mesh file put where a visual mesh of theirs is missing")
     s.set_defaults(func=cmd_reference)
     s = sub.add_parser("ours")
+    s.add_argument("--robot", **robot)
     s.add_argument("--object", required=True, choices=["cube", "sphere", "mug", "pin", "gamepad"])
     s.add_argument("-g", "--genomes", required=True)
     s.add_argument("-o", "--output", required=True)
@@ -272,6 +344,9 @@ def main():
     s.set_defaults(func=cmd_ours)
     s = sub.add_parser("track")
     s.add_argument("--grab", required=True)
+    s.add_argument("--robot", **robot)
+    s.add_argument("--object", default="cube", choices=["cube", "sphere", "mug", "pin", "gamepad"])
+    s.add_argument("--mesh-stand-in", help="a mesh file put where a visual mesh of theirs is missing")
     s.add_argument("-g", "--genomes", required=True)
     s.add_argument("--index", type=int, nargs="+", required=True)
     s.add_argument("-o", "--output", required=True)

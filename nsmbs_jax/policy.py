@@ -2,9 +2,10 @@
 
 A genome ``theta`` in [-1, 1]^(3 n + 1) holds three joint-space waypoints and one gripper gene ``g``.
 The commanded targets are rate-limited to the robot's joint speed caps, then the gripper command
-switches from open to closed at ``t_grasp = floor((g + 1) / 2 * T)`` and never reopens (moving at
-most at the gripper's speed cap, where it has one). After T the
-arm is frozen at its last command and the gripper stays closed for the extra hold second.
+switches from open to closed at ``t_grasp = floor((g + 1) / 2 * T)`` and never reopens; where the
+gripper has a motor model (``GripperSpec.gain`` / ``speed``) the command approaches the switched
+target as the reference's position motors do, at ``gain`` times the remaining distance a second, at
+most at ``speed``. After T the arm is frozen at its last command and the gripper stays closed for the extra hold second.
 
 Each arm servo's command leads its target by ``kv / kp`` times the target's rate: a position servo's
 damping pulls towards zero speed, so a plain target lags a moving one by ``kv / kp`` times its speed
@@ -41,7 +42,8 @@ class PolicyParams:
     interpolation: str = "cubic"
     spline_basis: np.ndarray | None = None  # [T, 4] (quadratic-spline only, :func:`quadratic_spline_basis`)
     lead: np.ndarray | None = None  # [n] velocity lead of the servo commands (s): the arm servos' kv / kp
-    grip_vmax: float | None = None  # cap on the gripper command's speed (units a second), None: it jumps
+    grip_gain: float | None = None  # the gripper command's approach rate (1/s), None: it jumps
+    grip_vmax: float | None = None  # cap on the gripper command's speed (units a second), None: no cap
 
     @classmethod
     def from_scene(cls, scene, interpolation: str = "cubic") -> "PolicyParams":
@@ -56,7 +58,8 @@ class PolicyParams:
                    n_hold=scene.n_hold, ctrl_base=scene.ctrl_open, arm_act=scene.arm_act, grip_act=scene.grip_act,
                    grip_open=np.array(r.gripper.open, float), grip_closed=scene.ctrl_closed_grip,
                    interpolation=interpolation, spline_basis=basis,
-                   lead=np.asarray(r.arm_kv, float) / np.asarray(r.arm_kp, float), grip_vmax=r.gripper.speed)
+                   lead=np.asarray(r.arm_kv, float) / np.asarray(r.arm_kp, float), grip_gain=r.gripper.gain,
+                   grip_vmax=r.gripper.speed)
 
     @property
     def n_dof(self) -> int:
@@ -130,6 +133,19 @@ def rate_limit(q_target, q0, max_step):
     return out
 
 
+def motor_approach(target, q0, dt, gain=None, vmax=None):
+    """A position motor's path to ``target`` [N, m] from ``q0``: each step it moves ``gain * dt`` of the
+    remaining distance (all of it without a gain), at most ``vmax * dt`` (no cap without one)."""
+    frac = 1.0 if gain is None else min(1.0, gain * dt)
+    cap = jnp.inf if vmax is None else vmax * dt
+
+    def body(q, tgt):
+        q = q + jnp.clip(frac * (tgt - q), -cap, cap)
+        return q, q
+    _, out = jax.lax.scan(body, q0, target)
+    return out
+
+
 def controls(theta, p: PolicyParams):
     """Full control sequence [T + hold, nu] and t_grasp for one genome ``theta`` [3 n + 1]."""
     n = p.n_dof
@@ -151,8 +167,8 @@ def controls(theta, p: PolicyParams):
     k = jnp.arange(p.n_steps + p.n_hold)
     closed = (k >= tg)[:, None]
     grip = jnp.where(closed, jnp.asarray(p.grip_closed)[None], jnp.asarray(p.grip_open)[None])
-    if p.grip_vmax is not None:
-        grip = rate_limit(grip, jnp.asarray(p.grip_open, grip.dtype), p.grip_vmax * p.dt)
+    if p.grip_gain is not None or p.grip_vmax is not None:
+        grip = motor_approach(grip, jnp.asarray(p.grip_open, grip.dtype), p.dt, p.grip_gain, p.grip_vmax)
     ctrl = jnp.broadcast_to(jnp.asarray(p.ctrl_base), (p.n_steps + p.n_hold, len(p.ctrl_base)))
     ctrl = ctrl.at[:, p.arm_act].set(q_cmd).at[:, p.grip_act].set(grip)
     return ctrl, tg

@@ -38,7 +38,9 @@ def ref_controls(theta, p):
     g = np.array(p.grip_open, float)
     for k in range(T + p.n_hold):
         want = p.grip_closed if k >= tg else p.grip_open
-        g = want if p.grip_vmax is None else g + np.clip(want - g, -p.grip_vmax * p.dt, p.grip_vmax * p.dt)
+        frac = 1.0 if p.grip_gain is None else min(1.0, p.grip_gain * p.dt)
+        cap = np.inf if p.grip_vmax is None else p.grip_vmax * p.dt
+        g = g + np.clip(frac * (np.asarray(want) - g), -cap, cap)
         ctrl[k, p.grip_act] = g
     return ctrl, tg
 
@@ -78,30 +80,36 @@ def test_rate_limit_and_gripper_never_reopens(params):
     ctrl = np.asarray(controls(jnp.asarray(th), params)[0])
     dq = np.abs(np.diff(ctrl[:, params.arm_act], axis=0))
     assert (dq <= params.vmax * params.dt + 1e-6).all()
-    closed = np.all(np.isclose(ctrl[:, params.grip_act], params.grip_closed), axis=1)
-    first = np.argmax(closed)
-    assert closed[first:].all() and not closed[:first].any()
+    opened = np.all(np.isclose(ctrl[:, params.grip_act], params.grip_open), axis=1)
+    first = np.argmin(opened)  # the first step whose command has left open
+    assert not opened[first:].any() and opened[:first].all()
     assert first == int(np.floor(0.25 * params.n_steps))
+    np.testing.assert_allclose(ctrl[-1, params.grip_act], params.grip_closed, atol=1e-4)
     # the hold second: arm frozen at its last command, gripper closed
     assert np.allclose(ctrl[params.n_steps:, params.arm_act], ctrl[params.n_steps - 1, params.arm_act])
 
 
 @settings(max_examples=4, deadline=None)
-@given(st.integers(0, 2**31 - 1))
-def test_baxter_fingers_close_at_their_speed_cap(seed):
-    """Baxter's finger command moves from open to closed at 0.65 m/s (the reference motors'
-    maxVelocity), the slow NumPy reference step by step; it is closed 0.032 s after t_grasp."""
-    p = PolicyParams.from_scene(build_scene("baxter", "cube"))
-    assert p.grip_vmax == 0.65
+@given(st.integers(0, 2**31 - 1), st.sampled_from(["baxter", "kuka_iiwa14"]))
+def test_fingers_close_as_the_reference_motors(seed, robot):
+    """The finger command approaches closed as a Bullet position motor does: 24/s of the remaining
+    distance, at most the cap (Baxter 0.65 m/s, which never binds on its 2 cm; Kuka 0.5 rad/s, which
+    does: its 0.45 rad take 0.9 s), against the slow NumPy reference step by step."""
+    p = PolicyParams.from_scene(build_scene(robot, "cube"))
+    assert p.grip_gain == 24.0 and p.grip_vmax == {"baxter": 0.65, "kuka_iiwa14": 0.5}[robot]
     th = np.random.default_rng(seed).uniform(-1, 1, 3 * p.n_dof + 1)
+    th[-1] = -0.6  # closing at 20 % of T
     ctrl, tg = controls(jnp.asarray(th), p)
     rc, _ = ref_controls(th, p)
     g = np.asarray(ctrl)[:, p.grip_act]
-    np.testing.assert_allclose(g, rc[:, p.grip_act], atol=1e-6)
-    assert (np.abs(np.diff(g, axis=0)) <= 0.65 * p.dt + 1e-7).all()
-    if int(tg) + 8 < len(g):
-        np.testing.assert_allclose(g[int(tg) + 7], p.grip_closed, atol=1e-7)  # 0.0208 m / (0.65 m/s x 5 ms) steps
-        assert not np.allclose(g[int(tg)], p.grip_closed)
+    np.testing.assert_allclose(g, rc[:, p.grip_act], atol=1e-5)
+    assert (np.abs(np.diff(g, axis=0)) <= p.grip_vmax * p.dt + 1e-6).all()
+    tg, span = int(tg), np.abs(np.asarray(p.grip_closed) - p.grip_open).max()
+    left = lambda k: np.abs(g[k] - p.grip_closed).max() / span  # share of the stroke still to go
+    assert abs(left(tg - 1) - 1.0) < 1e-6 and 0 < left(tg) < 1 - 1e-3
+    t90 = next(k for k in range(len(g) - tg) if left(tg + k) < 0.1)
+    want = 0.096 if robot == "baxter" else 0.81  # ln 10 / 24 s; Kuka: 0.9 x 0.45 rad at 0.5 rad/s
+    assert abs(t90 * p.dt - want) < 0.03, t90 * p.dt
 
 
 def test_waypoints_are_reached_without_speed_cap(params):

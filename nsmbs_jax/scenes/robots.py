@@ -19,14 +19,19 @@ if not os.path.isdir(MODELS_DIR):  # installed without the source tree: the data
 
 #: Bullet's sliding friction of a body whose description sets none (the reference's engine)
 BULLET_FRICTION = 0.5
+#: how fast a position motor of the reference closes on its target (1/s): pybullet's default position
+#: gain 0.1 at 240 steps a second (the speed is this times the remaining distance, up to the motor's cap)
+BULLET_POSITION_GAIN = 24.0
 
 
 @dataclass(frozen=True)
 class GripperSpec:
     """One gripper command drives every joint listed, linearly from ``open`` (g=0) to ``closed`` (g=1).
 
-    ``speed`` caps how fast the command moves between the two (m/s or rad/s per joint; None: it
-    jumps): the reference's position motors move their joints at most at their ``maxVelocity``."""
+    ``gain`` and ``speed`` shape how the command moves from one to the other, as the reference's
+    position motors move their joints: towards the target at ``gain`` times the remaining distance a
+    second (Bullet's default position gain 0.1 at 240 steps a second: 24/s, a 42 ms time constant),
+    at most at ``speed`` (m/s or rad/s). None for both: the command jumps."""
 
     joints: tuple[str, ...]
     open: tuple[float, ...]
@@ -35,6 +40,7 @@ class GripperSpec:
     force: float  # actuator force (or torque) limit per joint
     kv: float = 0.0  # servo damping per joint
     armature: float | None = None  # reflected inertia per joint (None: the scene's default)
+    gain: float | None = None  # the command's approach rate (1/s), None: no approach (it jumps)
     speed: float | None = None  # cap on the commanded joint speed (None: no cap)
 
 
@@ -187,7 +193,7 @@ ROBOTS: dict[str, RobotSpec] = {
         # to squeeze with it: 20 N at 1 cm short of closed (pybullet's position motor pushes up to the limit)
         gripper=GripperSpec(joints=("l_gripper_l_finger_joint", "l_gripper_r_finger_joint"),
                             open=(0.020833, 0.020833), closed=(0.0, 0.0), kp=2000.0, kv=10.0, force=100.0,
-                            armature=0.05, speed=0.65),  # 0.65 m/s: the URDF's velocity, the motors' maxVelocity
+                            armature=0.05, gain=BULLET_POSITION_GAIN, speed=0.65),  # 0.65 m/s: the URDF's velocity
         finger_slots=FingerSlots(fingers=("l_gripper_l_finger", "l_gripper_r_finger"), count=4, pitch=0.0095,
                                  urdf_slot=3, default=3),
         link_friction={"l_gripper_l_finger_tip": 1.0, "l_gripper_r_finger_tip": 1.0},  # change_dynamics
@@ -227,7 +233,11 @@ ROBOTS: dict[str, RobotSpec] = {
         arm_kv=(200, 200, 100, 100, 30, 30, 10),
         gripper=GripperSpec(joints=("base_left_finger_joint", "base_right_finger_joint",
                                     "left_base_tip_joint", "right_base_tip_joint"),
-                            open=(-0.3, 0.3, 0.0, 0.0), closed=(0.05, -0.05, 0.0, 0.0), kp=20.0, force=5.0),
+                            # the reference's mapping (kuka_grasping.py): open puts every joint at its SDF
+                            # limit away from the object, closed at the one towards it; 10 N m; its fingers
+                            # move at 0.5 rad/s (measured: benchmarks/reference_side_by_side.py track)
+                            open=(-0.5, 0.5, -0.3, 0.3), closed=(-0.05, 0.05, 0.1, -0.1), kp=100.0, kv=1.0,
+                            force=10.0, armature=0.005, gain=BULLET_POSITION_GAIN, speed=0.5),
         ee_link="grasp_point",
         hand_root="gripper_base",
         touch_root="gripper_fingers",  # the reference's contact links 8-13: fingers, not the gripper base
@@ -240,12 +250,15 @@ ROBOTS: dict[str, RobotSpec] = {
         allowed_self_contacts=(("left_finger_tip", "right_finger_tip"),),
         episode_s=8.33,
         control_steps=2000,  # one Bullet step of 1/240 s each
-        # the reference's scene (kuka_grasping.py): the base 0.5 m above the floor, the 1.5 x 1 m table's
-        # top 0.3 m above the base, the object at (0.1, 0.6) from the base, the table centre at (0.1, 0.9)
-        base_pos=(0.0, 0.0, 0.5),
-        table_center=(0.1, 0.9, 0.8),
+        # the reference's scene (kuka_grasping.py): it puts the base's centre of mass, not its link
+        # frame, at (-0.1, -0.5, -0.5) (pybullet's resetBasePositionAndOrientation), and link 0's centre of
+        # mass sits at (-0.1, 0, 0.07) in its frame: the base link stands 0.43 m above the floor (at -1),
+        # the 1.5 x 1 m table's top 0.37 m above it (0.8 m above the floor), the table centre at (0, 0.9)
+        # and the object at (0, 0.6) from the base (measured: benchmarks/reference_side_by_side.py track)
+        base_pos=(0.0, 0.0, 0.43),
+        table_center=(0.0, 0.9, 0.8),
         table_size=(1.5, 1.0),
-        object_xy=(0.1, 0.6),
+        object_xy=(0.0, 0.6),
         reference_yaw=0.0,  # the reference's Kuka stands unrotated in its world
     ),
     "pepper": RobotSpec(

@@ -1,9 +1,14 @@
 <?xml version="1.0"?>
 <!--
 KUKA LBR iiwa 14 R820 with a two-finger gripper, for nsmbs_jax.
-Kinematics (joint origins, axes, limits), link masses and inertias: pybullet_data/kuka_iiwa/model.urdf
-(the arm the paper used). Gripper layout: pybullet_data/kuka_iiwa/kuka_with_gripper2.sdf (finger pivots
-0.089 m above link 7, fingers rotate about y, tips about y), centred on the flange axis.
+Arm kinematics (joint origins, axes, limits), link masses and inertias: pybullet_data/kuka_iiwa/model.urdf
+(the arm the paper used). Gripper: the reference's kuka_gripper_end_effector.sdf (grab-babling, yakumo),
+joint by joint: finger pivots 0.089 m above link 7 and 0.024 m to the side of the flange axis, fingers
+and tips rotating about y with the SDF's ranges and efforts (10 N m), its masses (base 1.2 kg, fingers
+0.1, finger bases and tips 0.2), the tool point (end_effector_link) 0.195 m above the gripper base.
+The finger bases and tips are convex meshes there (finger_base_*.stl, finger_tip_*.stl): here one box
+each, whose inner face (towards the object) is the mesh's and whose outer face is the mesh's median
+outer extent. The SDF's gripper base has no collision shape; here it keeps its 5 x 5 x 10 cm box.
 Collision shapes are primitives: cylinders here become capsules of the same overall length in the
 project's URDF->MJCF converter; boxes stay boxes. Arm joint efforts are the reference's (grab-babling
 kuka_grasping.py: 50 N m, J1 100, J6 1), not model.urdf's 300.
@@ -98,7 +103,7 @@ kuka_grasping.py: 50 N m, J1 100, J6 1), not model.urdf's 300.
     <visual><origin xyz="0 0 0.015" rpy="0 -0 0"/><geometry><cylinder radius="0.045" length="0.12"/></geometry></visual>
   </link>
   <link name="gripper_base">
-    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.2"/><inertia ixx="0.000208333" ixy="0" ixz="0" iyy="0.000208333" iyz="0" izz="8.33333e-05"/></inertial>
+    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="1.2"/><inertia ixx="0.00125" ixy="0" ixz="0" iyy="0.00125" iyz="0" izz="0.0005"/></inertial>
     <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><box size="0.05 0.05 0.1"/></geometry></collision>
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><box size="0.05 0.05 0.1"/></geometry></visual>
   </link>
@@ -110,23 +115,23 @@ kuka_grasping.py: 50 N m, J1 100, J6 1), not model.urdf's 300.
   </link>
   <joint name="grasp_point_fixed" type="fixed">
     <parent link="gripper_base"/><child link="grasp_point"/>
-    <origin xyz="0 0 0.215" rpy="0 0 0"/>
+    <origin xyz="0 0 0.195" rpy="0 0 0"/>
   </joint>
   <link name="left_finger">
-    <inertial><origin xyz="0 0 0.04" rpy="0 0 0"/><mass value="0.2"/><inertia ixx="0.000113333" ixy="0" ixz="0" iyy="0.000108333" iyz="0" izz="8.33333e-06"/></inertial>
-    <collision><origin xyz="0 0 0.04" rpy="0 0 0"/><geometry><box size="0.01 0.02 0.08"/></geometry></collision>
-    <visual><origin xyz="0 0 0.04" rpy="0 0 0"/><geometry><box size="0.01 0.02 0.08"/></geometry></visual>
+    <inertial><origin xyz="0 0 0.04" rpy="0 0 0"/><mass value="0.1"/><inertia ixx="5.41667e-05" ixy="0" ixz="0" iyy="5.41667e-05" iyz="0" izz="1.66667e-06"/></inertial>
+    <collision><origin xyz="0 0 0.04" rpy="0 0 0"/><geometry><box size="0.01 0.01 0.08"/></geometry></collision>
+    <visual><origin xyz="0 0 0.04" rpy="0 0 0"/><geometry><box size="0.01 0.01 0.08"/></geometry></visual>
   </link>
   <joint name="base_left_finger_joint" type="revolute">
     <parent link="gripper_fingers"/><child link="left_finger"/>
-    <origin xyz="0 0 0.045" rpy="0 -0.05 0"/>
+    <origin xyz="0 0.024 0.045" rpy="0 -0.05 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-0.4" upper="0.1" effort="10" velocity="1"/>
+    <limit lower="-0.5" upper="-0.05" effort="10" velocity="1"/>
   </joint>
   <link name="left_finger_base">
     <inertial><origin xyz="0 0 0.03" rpy="0 0 0"/><mass value="0.2"/><inertia ixx="8.83333e-05" ixy="0" ixz="0" iyy="8.40667e-05" iyz="0" izz="9.06667e-06"/></inertial>
-    <collision><origin xyz="-0.002 0 0.03" rpy="0 0 0"/><geometry><box size="0.012 0.02 0.07"/></geometry></collision>
-    <visual><origin xyz="-0.002 0 0.03" rpy="0 0 0"/><geometry><box size="0.012 0.02 0.07"/></geometry></visual>
+    <collision><origin xyz="-0.0035 -0.0021 0.030" rpy="0 0 0"/><geometry><box size="0.029 0.0212 0.068"/></geometry></collision>
+    <visual><origin xyz="-0.0035 -0.0021 0.030" rpy="0 0 0"/><geometry><box size="0.029 0.0212 0.068"/></geometry></visual>
   </link>
   <joint name="left_finger_base_joint" type="fixed">
     <parent link="left_finger"/><child link="left_finger_base"/>
@@ -134,30 +139,30 @@ kuka_grasping.py: 50 N m, J1 100, J6 1), not model.urdf's 300.
   </joint>
   <link name="left_finger_tip">
     <inertial><origin xyz="0 0 0.026" rpy="0 0 0"/><mass value="0.2"/><inertia ixx="5.70833e-05" ixy="0" ixz="0" iyy="5.20833e-05" iyz="0" izz="8.33333e-06"/></inertial>
-    <collision><origin xyz="-0.002 0 0.0275" rpy="0 0 0"/><geometry><box size="0.01 0.02 0.055"/></geometry></collision>
-    <visual><origin xyz="-0.002 0 0.0275" rpy="0 0 0"/><geometry><box size="0.01 0.02 0.055"/></geometry></visual>
+    <collision><origin xyz="-0.00165 -0.00225 0.02575" rpy="0 0 0"/><geometry><box size="0.0157 0.0189 0.0515"/></geometry></collision>
+    <visual><origin xyz="-0.00165 -0.00225 0.02575" rpy="0 0 0"/><geometry><box size="0.0157 0.0189 0.0515"/></geometry></visual>
   </link>
   <joint name="left_base_tip_joint" type="revolute">
     <parent link="left_finger_base"/><child link="left_finger_tip"/>
     <origin xyz="0.00340117 0 0.061753" rpy="0 0.5 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-0.5" upper="0.5" effort="2" velocity="1"/>
+    <limit lower="-0.3" upper="0.1" effort="10" velocity="1"/>
   </joint>
   <link name="right_finger">
-    <inertial><origin xyz="0 0 0.04" rpy="0 0 0"/><mass value="0.2"/><inertia ixx="0.000113333" ixy="0" ixz="0" iyy="0.000108333" iyz="0" izz="8.33333e-06"/></inertial>
-    <collision><origin xyz="0 0 0.04" rpy="0 0 0"/><geometry><box size="0.01 0.02 0.08"/></geometry></collision>
-    <visual><origin xyz="0 0 0.04" rpy="0 0 0"/><geometry><box size="0.01 0.02 0.08"/></geometry></visual>
+    <inertial><origin xyz="0 0 0.04" rpy="0 0 0"/><mass value="0.1"/><inertia ixx="5.41667e-05" ixy="0" ixz="0" iyy="5.41667e-05" iyz="0" izz="1.66667e-06"/></inertial>
+    <collision><origin xyz="0 0 0.04" rpy="0 0 0"/><geometry><box size="0.01 0.01 0.08"/></geometry></collision>
+    <visual><origin xyz="0 0 0.04" rpy="0 0 0"/><geometry><box size="0.01 0.01 0.08"/></geometry></visual>
   </link>
   <joint name="base_right_finger_joint" type="revolute">
     <parent link="gripper_fingers"/><child link="right_finger"/>
-    <origin xyz="0 0 0.045" rpy="0 0.05 0"/>
+    <origin xyz="0 0.024 0.045" rpy="0 0.05 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-0.1" upper="0.4" effort="10" velocity="1"/>
+    <limit lower="0.05" upper="0.5" effort="10" velocity="1"/>
   </joint>
   <link name="right_finger_base">
     <inertial><origin xyz="0 0 0.03" rpy="0 0 0"/><mass value="0.2"/><inertia ixx="8.83333e-05" ixy="0" ixz="0" iyy="8.40667e-05" iyz="0" izz="9.06667e-06"/></inertial>
-    <collision><origin xyz="0.002 0 0.03" rpy="0 0 0"/><geometry><box size="0.012 0.02 0.07"/></geometry></collision>
-    <visual><origin xyz="0.002 0 0.03" rpy="0 0 0"/><geometry><box size="0.012 0.02 0.07"/></geometry></visual>
+    <collision><origin xyz="0.0020 -0.0040 0.030" rpy="0 0 0"/><geometry><box size="0.029 0.0217 0.068"/></geometry></collision>
+    <visual><origin xyz="0.0020 -0.0040 0.030" rpy="0 0 0"/><geometry><box size="0.029 0.0217 0.068"/></geometry></visual>
   </link>
   <joint name="right_finger_base_joint" type="fixed">
     <parent link="right_finger"/><child link="right_finger_base"/>
@@ -165,14 +170,14 @@ kuka_grasping.py: 50 N m, J1 100, J6 1), not model.urdf's 300.
   </joint>
   <link name="right_finger_tip">
     <inertial><origin xyz="0 0 0.026" rpy="0 0 0"/><mass value="0.2"/><inertia ixx="5.70833e-05" ixy="0" ixz="0" iyy="5.20833e-05" iyz="0" izz="8.33333e-06"/></inertial>
-    <collision><origin xyz="0.002 0 0.0275" rpy="0 0 0"/><geometry><box size="0.01 0.02 0.055"/></geometry></collision>
-    <visual><origin xyz="0.002 0 0.0275" rpy="0 0 0"/><geometry><box size="0.01 0.02 0.055"/></geometry></visual>
+    <collision><origin xyz="0.00165 -0.0022 0.02575" rpy="0 0 0"/><geometry><box size="0.0157 0.0189 0.0515"/></geometry></collision>
+    <visual><origin xyz="0.00165 -0.0022 0.02575" rpy="0 0 0"/><geometry><box size="0.0157 0.0189 0.0515"/></geometry></visual>
   </link>
   <joint name="right_base_tip_joint" type="revolute">
     <parent link="right_finger_base"/><child link="right_finger_tip"/>
     <origin xyz="-0.00340117 0 0.061753" rpy="0 -0.5 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-0.5" upper="0.5" effort="2" velocity="1"/>
+    <limit lower="-0.1" upper="0.3" effort="10" velocity="1"/>
   </joint>
   <!-- the fingers' common parent (no geometry): its subtree is what touches the object (the reference's contact links) -->
   <link name="gripper_fingers">
