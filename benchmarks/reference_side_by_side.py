@@ -11,7 +11,8 @@ refuses a URDF with a missing visual mesh, so give one with ``--mesh-stand-in FI
 is drawn, never collided).
 
     # 1. genomes (uniform in [-1, 1], rounded to 3 decimals as their evaluation does; or --near OBJECT:
-    #    the object's known grasp and its neighbours); every step takes --robot baxter (default) or kuka_iiwa14
+    #    the object's known grasp and its neighbours; or --scripted OBJECT: approaches to it from above);
+    #    every step takes --robot baxter (default) or kuka_iiwa14
     python benchmarks/reference_side_by_side.py genomes --n 400 --seed 0 -o g.npy
     # 2. the reference, with the pybullet Python
     PYBULLET_PYTHON benchmarks/reference_side_by_side.py reference --grab GRAB --object cube -g g.npy -o ref_cube.json
@@ -100,6 +101,24 @@ def _link(env, i):
     return "base" if i < 0 else env.p.getJointInfo(env.robot_id, i)[12].decode()
 
 
+class CubicKeyPointsGrip:
+    """Our default interpolation (``nsmbs_jax.policy.cubic_targets``) as a controller of their
+    environment: zero-velocity cubic segments from the start pose to the waypoints at T/3, 2T/3 and T,
+    one target a control step; the gripper open (1) until the gene's step, then closed (-1), as theirs."""
+
+    def __init__(self, individual, n_iter, genes_per_keypoint, nb_keypoints, initial):
+        g = np.asarray(individual, float)
+        self.knots = np.vstack([np.asarray(initial, float)[None], g[:-1].reshape(nb_keypoints, genes_per_keypoint)])
+        self.n_iter, self.grip_time = n_iter, int((g[-1] + 1) / 2 * n_iter)
+
+    def get_action(self, i, _o=None):
+        t = 3.0 * min(i + 1, self.n_iter) / self.n_iter
+        seg = min(int(np.floor(t)), 2)
+        s = min(max(t - seg, 0.0), 1.0)
+        a = self.knots[seg] + (self.knots[seg + 1] - self.knots[seg]) * (3 * s * s - 2 * s ** 3)
+        return np.append(np.clip(a, -1, 1), 1 if i < self.grip_time else -1)
+
+
 def _reference_episode(env, controller_cls, genome, n_iter=200, steps_per_action=10):
     controller = controller_cls(genome, n_iter=n_iter, genes_per_keypoint=7, nb_keypoints=3,
                                 initial=env.get_joint_state(position=True))
@@ -128,9 +147,23 @@ def _reference_episode(env, controller_cls, genome, n_iter=200, steps_per_action
     return dict(touched=touched, grasped=grasp, self_collision=False, stop_step=-1, touch_step=touch_step)
 
 
+#: tool-point heights above the table at which a scripted approach closes, per object (metres)
+SCRIPTED_HEIGHTS = {"cube": (0.03, 0.02), "sphere": (0.03, 0.02), "mug": (0.09, 0.06, 0.11),
+                    "pin": (0.1, 0.085, 0.06), "gamepad": (0.04, 0.03)}
+
+
 def cmd_genomes(a):
     rng = np.random.default_rng(a.seed)
-    if a.near:  # neighbours of a known grasp: the pipelines' grasp physics, not only their arms
+    if a.scripted:  # approaches from above through our kinematics (the arms' are the same): most come near
+        sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "fixtures"))
+        from make_fixtures import scripted
+        from nsmbs_jax.scenes import build_scene
+        scene = build_scene(a.robot, a.scripted)
+        hs = SCRIPTED_HEIGHTS[a.scripted]
+        g = np.array([np.concatenate([scripted(scene, hs[i % len(hs)], rng, jitter=a.sigma)[0], [rng.uniform(-0.1, 0.1)]])
+                      for i in range(a.n)])
+        g = np.round(g, 3)
+    elif a.near:  # neighbours of a known grasp: the pipelines' grasp physics, not only their arms
         fx = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "fixtures", "grasps.json")
         good = np.array(json.load(open(fx))[f"{a.robot}/{a.near}"]["good"])
         g = np.clip(good + rng.normal(0, a.sigma, (a.n, len(good))), -1, 1)
@@ -160,6 +193,8 @@ def cmd_reference(a):
     _mesh_stand_ins(a.grab, a.mesh_stand_in)
     obj = {"gamepad": "dualshock"}.get(a.object, a.object)
     env, ctrl = _reference_env(a.grab, obj, a.robot)
+    if a.interpolation == "cubic":
+        ctrl = CubicKeyPointsGrip
     genomes = np.load(a.genomes)
     rows, t0 = [], time.time()
     n_iter, per = EPISODE[a.robot]
@@ -168,18 +203,19 @@ def cmd_reference(a):
         rows.append(_reference_episode(env, ctrl, g, n_iter=n_iter, steps_per_action=per))
         if (k + 1) % 50 == 0:
             print(f"{k + 1}/{len(genomes)} episodes, {(k + 1) / (time.time() - t0):.2f} a second", flush=True)
-    _write(a.output, "reference (pybullet, grab-babling yakumo)", a.object, rows, time.time() - t0, a.robot)
+    who = "reference (pybullet, grab-babling yakumo)" + (", cubic" if a.interpolation == "cubic" else "")
+    _write(a.output, who, a.object, rows, time.time() - t0, a.robot)
 
 
 def cmd_ours(a):
     from nsmbs_jax.evaluate import make_evaluator
     genomes = np.load(a.genomes)
     t0 = time.time()
-    out = make_evaluator(a.robot, a.object, "native", threads=a.threads, interpolation="quadratic-spline")(genomes)
+    out = make_evaluator(a.robot, a.object, "native", threads=a.threads, interpolation=a.interpolation)(genomes)
     # touched: any touch in T, also in an episode marked invalid (ours simulates on after a self-contact)
     rows = [dict(touched=bool(tt >= 0), grasped=bool(s), self_collision=not bool(v), stop_step=-1, touch_step=int(tt))
             for s, v, tt in zip(np.asarray(out.success), np.asarray(out.valid), np.asarray(out.t_touch))]
-    _write(a.output, "nsmbs_jax (native, quadratic-spline)", a.object, rows, time.time() - t0, a.robot)
+    _write(a.output, f"nsmbs_jax (native, {a.interpolation})", a.object, rows, time.time() - t0, a.robot)
 
 
 def _write(path, who, obj, rows, seconds, robot):
@@ -301,11 +337,11 @@ def cmd_compare(a):
               f"{pct(sum(x['touched'] for x in rest), len(rest))} | {pct(sum(x['grasped'] for x in rest), len(rest))} |")
     by = {}
     for r in res:
-        key = f"{r.get('robot', 'baxter')} | {r['object']}"
+        key = f"{r.get('robot', 'baxter')} | {r['object']} | {'cubic' if 'cubic' in r['pipeline'] else 'quadratic-spline'}"
         by.setdefault(key, {})["ref" if r["pipeline"].startswith("reference") else "ours"] = r["episodes"]
-    print("\n| robot | object | self-collision in both / reference only / ours only | touched in both / reference only / ours only "
+    print("\n| robot | object | targets | self-collision in both / reference only / ours only | touched in both / reference only / ours only "
           "| grasped in both / reference only / ours only |")
-    print("|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|")
     for o, d in sorted(by.items()):
         if len(d) < 2 or len(d["ref"]) != len(d["ours"]):
             continue
@@ -318,13 +354,21 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     sub = ap.add_subparsers(dest="cmd", required=True)
     robot = dict(choices=list(EPISODE), default="baxter", help="the robot (default baxter)")
+    interp = dict(choices=["quadratic-spline", "cubic"], default="quadratic-spline",
+                  help="the joint targets: the authors' quadratic spline (their controller, the default) or our cubic "
+                       "default (a controller of the same targets in their environment)")
     s = sub.add_parser("genomes")
     s.add_argument("--robot", **robot)
     s.add_argument("--n", type=int, default=400)
     s.add_argument("--seed", type=int, default=0)
     s.add_argument("--near", choices=["cube", "sphere", "mug", "pin", "gamepad"],
                    help="around this object's known grasp (tests/fixtures/grasps.json) instead of uniform")
-    s.add_argument("--sigma", type=float, default=0.05, help="with --near: the neighbours' Gaussian spread")
+    s.add_argument("--scripted", choices=["cube", "sphere", "mug", "pin", "gamepad"],
+                   help="scripted approaches to this object from above (inverse kinematics to above it, at it "
+                        "and lifted, the tool point jittered by --sigma m, closing at 45 to 55 %% of T, about when the authors' interpolation passes the second "
+                        "waypoint)")
+    s.add_argument("--sigma", type=float, default=0.05,
+                   help="with --near: the neighbours' Gaussian spread; with --scripted: the tool point's (m)")
     s.add_argument("-o", "--output", required=True)
     s.set_defaults(func=cmd_genomes)
     s = sub.add_parser("reference")
@@ -334,6 +378,7 @@ def main():
     s.add_argument("-g", "--genomes", required=True)
     s.add_argument("-o", "--output", required=True)
     s.add_argument("--mesh-stand-in", help="a mesh file put where a visual mesh of theirs is missing")
+    s.add_argument("--interpolation", **interp)
     s.set_defaults(func=cmd_reference)
     s = sub.add_parser("ours")
     s.add_argument("--robot", **robot)
@@ -341,6 +386,7 @@ def main():
     s.add_argument("-g", "--genomes", required=True)
     s.add_argument("-o", "--output", required=True)
     s.add_argument("--threads", type=int, default=None)
+    s.add_argument("--interpolation", **interp)
     s.set_defaults(func=cmd_ours)
     s = sub.add_parser("track")
     s.add_argument("--grab", required=True)

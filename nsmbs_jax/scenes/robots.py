@@ -225,7 +225,7 @@ ROBOTS: dict[str, RobotSpec] = {
     "kuka_iiwa14": RobotSpec(
         name="kuka_iiwa14",
         urdf="robots/kuka_iiwa14/kuka_iiwa14.urdf",
-        description="KUKA LBR iiwa 14 R820 (7 DoF) + pybullet-style two-finger gripper",
+        description="KUKA LBR iiwa 14 R820 (7 DoF) + the reference's two-finger gripper (4 joints, one command)",
         arm_joints=("J0", "J1", "J2", "J3", "J4", "J5", "J6"),
         start_pose=(0.0,) * 7,
         speed_limits=(0.5,) * 7,

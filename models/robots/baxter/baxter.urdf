@@ -252,8 +252,8 @@ Cylinders become capsules of the same overall length in the project's URDF->MJCF
     <visual><origin xyz="0.220495 -0.350201 0.546373" rpy="0.307168 0.59493 0.0948419"/><geometry><cylinder radius="0.065" length="0.500895"/></geometry></visual>
     <collision><origin xyz="0.441664 -0.28689 0.596543" rpy="-2.29064 0.676689 -1.32049"/><geometry><cylinder radius="0.06" length="0.494424"/></geometry></collision>
     <visual><origin xyz="0.441664 -0.28689 0.596543" rpy="-2.29064 0.676689 -1.32049"/><geometry><cylinder radius="0.06" length="0.494424"/></geometry></visual>
-    <collision><origin xyz="0.567485 -0.17968 0.340805" rpy="3.12568 0.0537732 2.5663"/><geometry><cylinder radius="0.05" length="0.419525"/></geometry></collision>
-    <visual><origin xyz="0.567485 -0.17968 0.340805" rpy="3.12568 0.0537732 2.5663"/><geometry><cylinder radius="0.05" length="0.419525"/></geometry></visual>
+    <collision><origin xyz="0.567485 -0.17968 0.340805" rpy="3.12568 0.0537732 2.5663"/><geometry><cylinder radius="0.06" length="0.419525"/></geometry></collision>
+    <visual><origin xyz="0.567485 -0.17968 0.340805" rpy="3.12568 0.0537732 2.5663"/><geometry><cylinder radius="0.06" length="0.419525"/></geometry></visual>
   </link>
   <joint name="right_arm_frozen" type="fixed">
     <parent link="torso"/><child link="right_arm_static"/>
