@@ -4,10 +4,11 @@ fields) against the plain evaluator on the same batch of episodes, same backend 
 alternating rounds of one process (the ratio survives a noisy host). Target: at least 0.8.
 
     python benchmarks/robustness_throughput.py --scene kuka_iiwa14/cube --entries 8 --trials 32 [--rounds 3]
-        [--preset reference] [--backend native|warp] [--threads 2] [--json out.json]
+        [--preset reference] [--backend native|mjx|warp] [--threads 2] [--json out.json]
 
-On ``warp`` the trials are one batch of worlds with per-world model fields
-(``robustness.WarpTrialRunner``) against the evaluator's own batch of as many episodes.
+On ``mjx`` and ``warp`` the trials are one batch of worlds with per-world model fields
+(``robustness.MJXTrialRunner``, ``robustness.WarpTrialRunner``) against the evaluator's own batch of
+as many episodes.
 
 The batch is ``entries x trials`` episodes: the fixture's good grasp and Gaussian neighbours of it.
 """
@@ -31,7 +32,7 @@ def main(argv=None):
     from helpers import FIXTURES
     from nsmbs_jax.evaluate import make_evaluator
     from nsmbs_jax.bench import device_label
-    from nsmbs_jax.robustness import PRESETS, TrialRunner, WarpTrialRunner, draw
+    from nsmbs_jax.robustness import PRESETS, RUNNERS, TrialRunner, draw
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--scene", default="kuka_iiwa14/cube")
     p.add_argument("--entries", type=int, default=8)
@@ -39,7 +40,7 @@ def main(argv=None):
     p.add_argument("--rounds", type=int, default=3)
     p.add_argument("--preset", default="reference", choices=sorted(PRESETS))
     p.add_argument("--threads", type=int, default=None)
-    p.add_argument("--backend", default="native", choices=["native", "warp"])
+    p.add_argument("--backend", default="native", choices=sorted(RUNNERS))
     p.add_argument("--json")
     a = p.parse_args(argv)
     robot, obj = a.scene.split("/")
@@ -50,7 +51,7 @@ def main(argv=None):
     entries[0] = good
     batch = np.repeat(entries, a.trials, axis=0)  # the evaluator's own run of the same number of episodes
     draws = draw(jax.random.PRNGKey(0), PRESETS[a.preset], a.trials, ev.scene.model.nu, ev.scene.n_dof)
-    runner = TrialRunner(ev, draws) if a.backend == "native" else WarpTrialRunner(ev, draws, entries=a.entries)
+    runner = TrialRunner(ev, draws) if a.backend == "native" else RUNNERS[a.backend](ev, draws, entries=a.entries)
     ev(batch[:2] if a.backend == "native" else batch), runner.outcomes(entries[:1])  # compiles
     plain, trials = [], []
     for _ in range(a.rounds):

@@ -214,9 +214,10 @@ def add_commands(sub):
         s.add_argument("--" + name.replace("_", "-"), type=float, default=None, dest=name, help=text + " (overrides the preset)")
     s.add_argument("--threads", type=int, default=None, help="native threads (default: the run's, else all cores)")
     s.add_argument("--batch", type=int, default=None, metavar="N",
-                   help="episodes a call, entries x trials (default: 512 native, 16384 warp)")
-    s.add_argument("--backend", default=None, help="native (every range) or warp (per-world model fields on a GPU; "
-                                                    "no mass range); default warp where it is the machine's backend, else native")
+                   help="episodes a call, entries x trials (default: 512 native, 4096 mjx, 16384 warp)")
+    s.add_argument("--backend", default=None, help="native (every range), mjx or warp (per-world model fields in one "
+                                                    "device program; no mass range); default warp where it is the "
+                                                    "machine's backend, else native")
     s.set_defaults(func=_cmd_robustness)
 
     sub.add_parser("bench", help="throughput benchmark (nsmbs bench --help; results in benchmarks/RESULTS.md)", add_help=False)

@@ -213,37 +213,39 @@ class TrialRunner:
         return np.asarray(out.success).reshape(len(g), T), out
 
 
-class WarpTrialRunner:
-    """Runs perturbed copies of episodes on a ``warp`` :class:`~nsmbs_jax.evaluate.Evaluator`: ``entries``
-    genomes x ``T`` trials a call, one batch of worlds that each start from their trial's object pose
-    and run on their trial's friction and force caps (MuJoCo Warp's per-world model fields,
-    :func:`~nsmbs_jax.rollout.warp_episode.make_world_rollout`). The object's mass is not among them:
-    its derived constants are the model's (MuJoCo's ``mj_setConst``), so a mass range runs on the
-    native backend."""
+def _world_starts_and_fields(scene, m, trials: Trials):
+    """Per trial: the start ``qpos [T, nq]`` (the object moved and turned) and the model fields of
+    model ``m`` that the trial scales, ``{name: [T, ...]}`` (friction, force caps)."""
+    T = len(trials.dyaw)
+    q0 = np.stack([_moved(scene, scene.initial_qpos(), trials, i) for i in range(T)])
+    f = trials.friction
+    fields = {"geom_friction": m.geom_friction[None] * f[:, None, :],
+              "actuator_forcerange": m.actuator_forcerange[None] * trials.actuator[:, :, None]}
+    if m.npair:
+        fields["pair_friction"] = m.pair_friction[None] * f[:, None][:, :, [0, 0, 1, 2, 2]]
+    return q0, fields
+
+
+class _WorldTrialRunner:
+    """Trials as one batch of ``entries`` genomes x ``T`` trials whose worlds each start from their
+    trial's object pose and step their trial's friction and force caps (world ``e * T + t``: entry e,
+    trial t); a subclass sets ``self.rollout(ctrl [B, N, nu]) -> Record``. The object's mass is not
+    among the per-world fields: its derived constants are the model's (MuJoCo's ``mj_setConst``), so
+    a mass range runs on the native backend."""
+
+    backend = ""
 
     def __init__(self, ev, trials: Trials, entries: int = 16):
-        if ev.backend != "warp":
-            raise InputError("WarpTrialRunner runs on the warp backend")
+        if ev.backend != self.backend:
+            raise InputError(f"{type(self).__name__} runs on the {self.backend} backend")
         if (trials.mass != 1).any():
-            raise InputError("a mass perturbation runs on the native backend (--backend native): MuJoCo Warp "
-                             "keeps the constants derived from the masses at the model's compile")
-        from .rollout import sensors
-        from .rollout.warp_episode import make_world_rollout
-        from .rollout.warp_options import warp_model
+            raise InputError("a mass perturbation runs on the native backend (--backend native): the device "
+                             "backends keep the constants derived from the masses at the model's compile")
         self.ev, self.t, self.T, self.entries = ev, trials, len(trials.dyaw), int(entries)
-        s = ev.scene
-        m = warp_model(sensors.sensor_model(s))
-        B = self.entries * self.T
-        q0 = np.stack([_moved(s, s.initial_qpos(), trials, i) for i in range(self.T)])
-        f = trials.friction
-        fields = {"geom_friction": m.geom_friction[None] * f[:, None, :],
-                  "actuator_forcerange": m.actuator_forcerange[None] * trials.actuator[:, :, None]}
-        if m.npair:
-            fields["pair_friction"] = m.pair_friction[None] * f[:, None][:, :, [0, 0, 1, 2, 2]]
-        tile = lambda x: np.tile(x, (self.entries,) + (1,) * (x.ndim - 1))  # world e * T + t: trial t
-        steps = s.n_steps + s.n_hold  # an episode's control steps (its time and the extra hold second)
-        self.rollout = jax.jit(make_world_rollout(s, B, steps, s.contact_budget, tile(q0),
-                                                  {k: tile(v) for k, v in fields.items()}))
+
+    def _tile(self, x):
+        """``x [T, ...]`` for every world of a batch (world e * T + t: trial t)."""
+        return np.tile(x, (self.entries,) + (1,) * (x.ndim - 1))
 
     def outcomes(self, genomes):
         """As :meth:`TrialRunner.outcomes`: success ``[n, T]`` and the Outcome of the n x T episodes."""
@@ -263,8 +265,47 @@ class WarpTrialRunner:
         return np.concatenate(succ), jax.tree.map(lambda *x: np.concatenate(x), *outs)
 
 
+class WarpTrialRunner(_WorldTrialRunner):
+    """Trials on a ``warp`` :class:`~nsmbs_jax.evaluate.Evaluator`: MuJoCo Warp's per-world model fields
+    (:func:`~nsmbs_jax.rollout.warp_episode.make_world_rollout`), one call a batch."""
+
+    backend = "warp"
+
+    def __init__(self, ev, trials: Trials, entries: int = 16):
+        super().__init__(ev, trials, entries)
+        from .rollout import sensors
+        from .rollout.warp_episode import make_world_rollout
+        from .rollout.warp_options import warp_model
+        s = ev.scene
+        q0, fields = _world_starts_and_fields(s, warp_model(sensors.sensor_model(s)), trials)
+        steps = s.n_steps + s.n_hold  # an episode's control steps (its time and the extra hold second)
+        self.rollout = jax.jit(make_world_rollout(s, self.entries * self.T, steps, s.contact_budget, self._tile(q0),
+                                                  {k: self._tile(v) for k, v in fields.items()}))
+
+
+class MJXTrialRunner(_WorldTrialRunner):
+    """Trials on an ``mjx`` :class:`~nsmbs_jax.evaluate.Evaluator`: one episode function vmapped over the
+    worlds' controls, start poses and model fields (:func:`~nsmbs_jax.rollout.mjx_backend.make_world_rollout`),
+    one jitted call a batch."""
+
+    backend = "mjx"
+
+    def __init__(self, ev, trials: Trials, entries: int = 16):
+        super().__init__(ev, trials, entries)
+        from .rollout.mjx_backend import make_world_rollout, mjx_model, put_scene
+        q0, fields = _world_starts_and_fields(ev.scene, mjx_model(ev.scene), trials)
+        mx = put_scene(ev.scene)  # the device model's dtypes
+        q0 = jax.numpy.asarray(self._tile(q0), mx.qpos0.dtype)
+        fields = {k: jax.numpy.asarray(self._tile(v), getattr(mx, k).dtype) for k, v in fields.items()}
+        world = jax.vmap(make_world_rollout(ev.scene))
+        self.rollout = jax.jit(lambda ctrl: world(ctrl, q0, fields))
+
+
+RUNNERS = {"native": TrialRunner, "warp": WarpTrialRunner, "mjx": MJXTrialRunner}
+
+
 #: episodes a call by default, per backend (:func:`robustness`'s ``batch``)
-BATCH = {"native": 512, "warp": 16384}
+BATCH = {"native": 512, "warp": 16384, "mjx": 4096}
 
 
 def robustness(run_dir, trials: int = 32, seed: int = 0, sample: int | None = None,
@@ -282,7 +323,8 @@ def robustness(run_dir, trials: int = 32, seed: int = 0, sample: int | None = No
     :data:`BATCH`: 512 on the native backend; 16,384 worlds on warp, where a call of fewer worlds
     costs about as much as a full one, ``benchmarks/RESULTS.md``).
 
-    ``backend``: ``native`` (MuJoCo's C rollouts on host threads, every perturbation) or ``warp``
+    ``backend``: ``native`` (MuJoCo's C rollouts on host threads, every perturbation), ``mjx``
+    (:class:`MJXTrialRunner`: per-world model fields in one vmapped program; no mass range) or ``warp``
     (:class:`WarpTrialRunner`: per-world model fields on a GPU; no mass range); default ``warp``
     where :func:`~nsmbs_jax.evaluate.default_backend` is, else ``native``."""
     from .evaluate import make_evaluator
@@ -294,14 +336,14 @@ def robustness(run_dir, trials: int = 32, seed: int = 0, sample: int | None = No
         raise InputError(f"--sample must be >= 1, got {sample}")
     from .evaluate import default_backend
     backend = backend or ("warp" if default_backend() == "warp" else "native")
-    if backend not in ("native", "warp"):
-        raise InputError(f"robustness trials run on the native or the warp backend, not '{backend}'")
+    if backend not in RUNNERS:
+        raise InputError(f"robustness trials run on the native, mjx or warp backend, not '{backend}'")
     batch = BATCH[backend] if batch is None else batch
     if not isinstance(batch, int) or batch < 1:
         raise InputError(f"--batch must be an integer >= 1, got {batch}")
-    if backend == "warp" and perturbation.mass:
-        raise InputError("a mass perturbation runs on the native backend (--backend native): MuJoCo Warp keeps "
-                         "the constants derived from the masses at the model's compile")
+    if backend != "native" and perturbation.mass:
+        raise InputError("a mass perturbation runs on the native backend (--backend native): the device backends "
+                         "keep the constants derived from the masses at the model's compile")
     cfg = run_config(run_dir)
     rep = run_repertoire(run_dir)
     n_all = len(rep["genome"])
@@ -317,7 +359,8 @@ def robustness(run_dir, trials: int = 32, seed: int = 0, sample: int | None = No
                             interpolation=cfg.get("interpolation", "cubic"), options=scene_options(cfg))
         draws = draw(k_draw, perturbation, trials, ev.scene.model.nu, ev.scene.n_dof)
         per = max(1, batch // trials)  # entries a batch
-        runner = TrialRunner(ev, draws) if backend == "native" else WarpTrialRunner(ev, draws, entries=min(per, len(index)))
+        runner = (TrialRunner(ev, draws) if backend == "native"
+                  else RUNNERS[backend](ev, draws, entries=min(per, len(index))))
         wins = np.zeros((len(index), trials), bool)
         t0 = time.perf_counter()
         bar = None

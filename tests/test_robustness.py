@@ -224,11 +224,47 @@ def test_warp_trials_are_per_world_and_agree_with_native():
     assert w_warp.tolist() == w_nat.tolist()
 
 
-def test_warp_trials_refuse_a_mass_range(tmp_path):
-    with pytest.raises(InputError, match="mass perturbation runs on the native backend"):
-        rb.robustness(str(tmp_path), perturbation=PRESETS["wide"], backend="warp", progress=False)
-    with pytest.raises(InputError, match="native or the warp backend, not 'mjx'"):
-        rb.robustness(str(tmp_path), backend="mjx", progress=False)
+@pytest.mark.slow
+@pytest.mark.timeout(900)
+def test_mjx_trials_are_per_world_and_agree_with_native():
+    """MJX on the CPU: with no perturbation a world's record is the plain MJX rollout's, bit for bit;
+    worlds of one batch each take their own trial (the identity grasps, a slippery object and a
+    moved object do not), as the native trials do."""
+    from nsmbs_jax.robustness import MJXTrialRunner
+    from nsmbs_jax.rollout import mjx_backend
+    ev = evaluator("kuka_iiwa14", "cube", "mjx")
+    g = pair("kuka_iiwa14/cube")
+    none = draw(jax.random.PRNGKey(1), Perturbation.none(), 2, ev.scene.model.nu, ev.scene.n_dof)
+    runner = MJXTrialRunner(ev, none, entries=2)
+    wins, out = runner.outcomes(g)
+    assert wins.tolist() == [[True] * 2, [False] * 2]
+    ctrl, _ = ev.controls(np.repeat(g, 2, axis=0))
+    a = runner.rollout(jax.numpy.asarray(ctrl))
+    b = jax.jit(jax.vmap(mjx_backend.make_rollout(ev.scene)))(jax.numpy.asarray(ctrl))
+    for (path, x), y in zip(jax.tree_util.tree_leaves_with_path(a), jax.tree.leaves(b)):
+        np.testing.assert_array_equal(np.asarray(x), np.asarray(y), err_msg=str(path))
+    t = _trials(ev, friction=[[1, 1, 1], [0.05, 1, 1], [1, 1, 1]], dxy=[[0, 0], [0, 0], [0, 0.08]])
+    w_mjx, _ = MJXTrialRunner(ev, t, entries=1).outcomes(g[:1])
+    w_nat, _ = TrialRunner(evaluator("kuka_iiwa14", "cube", "native"), t).outcomes(g[:1])
+    assert w_nat.tolist() == [[True, False, False]]
+    assert w_mjx.tolist() == w_nat.tolist()
+
+
+def test_mjx_world_rollout_refuses_other_fields():
+    from nsmbs_jax.rollout import mjx_backend
+    from nsmbs_jax.scenes import build_scene
+    s = build_scene("kuka_iiwa14", "cube")
+    roll = mjx_backend.make_world_rollout(s)
+    with pytest.raises(ValueError, match="not a per-world field: body_mass"):
+        roll(np.zeros((2, s.model.nu), np.float32), s.initial_qpos(), {"body_mass": s.model.body_mass})
+
+
+def test_device_trials_refuse_a_mass_range(tmp_path):
+    for backend in ("warp", "mjx"):
+        with pytest.raises(InputError, match="mass perturbation runs on the native backend"):
+            rb.robustness(str(tmp_path), perturbation=PRESETS["wide"], backend=backend, progress=False)
+    with pytest.raises(InputError, match="native, mjx or warp backend, not 'jaxsim'"):
+        rb.robustness(str(tmp_path), backend="jaxsim", progress=False)
 
 
 def test_trials_run_with_the_runs_warp_options(scored_run, tmp_path, monkeypatch, capsys):

@@ -67,8 +67,9 @@ def put_scene(scene):
         raise InputError(f"MJX cannot run scene {scene.name}: {str(exc).splitlines()[0]}") from None
 
 
-def make_rollout(scene):
-    """Returns ``rollout(ctrl [N, nu]) -> Record [N, ...]`` for one episode (pure; vmap it)."""
+def _episode(scene):
+    """``(mx, d0, episode)``: the scene's device model, its start Data and ``episode(mx, d0, ctrl [N, nu])
+    -> Record [N, ...]``, one episode stepped on the model given (pure; vmap it)."""
     mx = put_scene(scene)
     geom_class = jnp.asarray(scene.geom_class)
     geom_part = jnp.asarray(scene.geom_part)
@@ -77,7 +78,7 @@ def make_rollout(scene):
     ends = jnp.asarray(capped_ends(scene, d0))
     d0 = d0.replace(qpos=jnp.asarray(scene.initial_qpos()), ctrl=jnp.asarray(scene.ctrl_open))
 
-    def one_step(carry, u):
+    def one_step(mx, carry, u):
         d, energy = carry
         d = d.replace(ctrl=u)
         d = mjx.step(mx, d)
@@ -91,8 +92,34 @@ def make_rollout(scene):
                      effort=energy + jnp.abs(d.actuator_force).sum(), finite=finite)
         return (d, rec.effort), rec
 
-    def rollout(ctrl):
-        _, rec = jax.lax.scan(one_step, (d0, jnp.zeros(())), ctrl)
+    def episode(mx, d0, ctrl):
+        _, rec = jax.lax.scan(functools.partial(one_step, mx), (d0, jnp.zeros(())), ctrl)
         return rec._replace(finite=jnp.cumprod(rec.finite.astype(jnp.int32)).astype(bool))
+
+    return mx, d0, episode
+
+
+def make_rollout(scene):
+    """Returns ``rollout(ctrl [N, nu]) -> Record [N, ...]`` for one episode (pure; vmap it)."""
+    mx, d0, episode = _episode(scene)
+    return lambda ctrl: episode(mx, d0, ctrl)
+
+
+#: model fields a world of :func:`make_world_rollout` may set for itself
+WORLD_FIELDS = ("geom_friction", "pair_friction", "actuator_forcerange")
+
+
+def make_world_rollout(scene):
+    """Returns ``rollout(ctrl [N, nu], qpos [nq], fields) -> Record [N, ...]`` for one episode that starts
+    from ``qpos`` and steps a model whose :data:`WORLD_FIELDS` named in ``fields`` (a dict of arrays
+    shaped as the model's) are its own (pure; vmap it over all three for a batch of worlds, each with
+    its own start and fields). Given the model's own values it is :func:`make_rollout`'s episode."""
+    mx, d0, episode = _episode(scene)
+
+    def rollout(ctrl, qpos, fields):
+        unknown = set(fields) - set(WORLD_FIELDS)
+        if unknown:
+            raise ValueError(f"not a per-world field: {', '.join(sorted(unknown))}")
+        return episode(mx.replace(**fields), d0.replace(qpos=qpos), ctrl)
 
     return rollout
