@@ -266,8 +266,9 @@ def cmd_track_compare(a):
     """Our endpoint and arm joints against the reference's at each of its control steps, same genome,
     the authors' interpolation (the reference's world turned into ours: its Baxter faces its +y with its
     root 0.925 m above the floor; its Kuka stands unrotated). Baxter's endpoint is ``left_gripper``,
-    Kuka's its tool point; for a Kuka track, also the gripper's joints, the object's place and the
-    first touch."""
+    Kuka's its tool point; for a Kuka track, also the gripper's joints, the object's place (its centre
+    of mass in both: exact for the cube and sphere, whose reference inertial frame is their centre) and
+    the first touch."""
     import mujoco
     from nsmbs_jax.evaluate import make_evaluator
     ref = json.load(open(a.track))
@@ -298,7 +299,7 @@ def cmd_track_compare(a):
             q.append(d.qpos[sc.arm_qpos_adr].copy())
             if kuka:
                 g.append(d.qpos[grip_q].copy())
-                ob.append(d.xpos[sc.object_body].copy())
+                ob.append(d.subtree_com[sc.object_body].copy())  # theirs: the base's centre of mass
                 touch.append(any({int(c.geom1), int(c.geom2)} & touch_geoms and {int(c.geom1), int(c.geom2)} & obj_geoms
                                  for c in d.contact[:d.ncon]))
         at = np.clip(((np.arange(n_iter) + 1) * sc.n_steps) // n_iter, 1, sc.n_steps) - 1  # each control step's end
