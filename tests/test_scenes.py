@@ -322,10 +322,11 @@ def test_touch_counts_the_reference_contact_links(robot, links):
     assert body(HAND) == {"baxter": set(), "kuka_iiwa14": {"gripper_base"}, "pepper": {"l_wrist"}}[robot]
 
 
-@pytest.mark.parametrize("robot,where", [("baxter", (0.92, 0.0, 0.76)), ("kuka_iiwa14", (0.1, 0.6, 0.8)),
+@pytest.mark.parametrize("robot,where", [("baxter", (0.92, 0.0, 0.76)), ("kuka_iiwa14", (0.0, 0.6, 0.8)),
                                          ("pepper", (0.3, 0.2, 0.8))])
 def test_objects_stand_where_the_reference_spawns_them(robot, where):
-    """Relative to the robot's root, as in the reference's environments (its object spawn and table)."""
+    """Relative to the robot's root, as in the reference's environments (its object spawn and table;
+    Kuka's from its base link's frame, which pybullet places by the base's centre of mass)."""
     scene = build_scene(robot, "mug")
     d = mujoco.MjData(scene.model)
     scene.reset(d)
