@@ -30,7 +30,7 @@ def parse(description, generations, seeds):
     p = argparse.ArgumentParser(description=description)
     p.add_argument("--generations", type=int, default=generations)
     p.add_argument("--seeds", type=int, default=seeds)
-    p.add_argument("--backend", default=None, help="mjx or native (default: mjx with an accelerator)")
+    p.add_argument("--backend", default=None, help="native, mjx or warp (default: warp where warp-lang is installed with an accelerator, else mjx with one, else native)")
     p.add_argument("--threads", type=int, default=None)
     p.add_argument("--out", default=None)
     p.add_argument("--quick", action="store_true", help=f"a smoke run: {QUICK}")
