@@ -83,7 +83,7 @@ def test_each_perturbation_reaches_the_physics():
     moved = TrialRunner(ev, draw(jax.random.PRNGKey(0), Perturbation(position=0.0, yaw=0.0, friction=1, torsional_friction=1,
                                                                         rolling_friction=1), 1, nu, n))
     t = moved.t
-    far = dataclasses.replace(t, dxy=np.array([[0.0, 0.08]]))
+    far = dataclasses.replace(t, dxy=np.array([[0.08, 0.0]]))
     wins, _ = TrialRunner(ev, far).outcomes(g)
     assert not wins.any()  # the cube is 8 cm from where the grasp closes
     for change in (dict(friction=np.array([[0.25, 1.0, 1.0]])), dict(mass=np.array([3.0])),
@@ -217,7 +217,7 @@ def test_warp_trials_are_per_world_and_agree_with_native():
     b = jax.jit(warp_backend.make_batch_rollout(ev.scene, 4))(jax.numpy.asarray(ctrl))
     for (path, x), y in zip(jax.tree_util.tree_leaves_with_path(a), jax.tree.leaves(b)):
         np.testing.assert_array_equal(np.asarray(x), np.asarray(y), err_msg=str(path))
-    t = _trials(ev, friction=[[1, 1, 1], [0.05, 1, 1], [1, 1, 1]], dxy=[[0, 0], [0, 0], [0, 0.08]])
+    t = _trials(ev, friction=[[1, 1, 1], [0.05, 1, 1], [1, 1, 1]], dxy=[[0, 0], [0, 0], [0.08, 0]])
     w_warp, _ = WarpTrialRunner(ev, t, entries=1).outcomes(g[:1])
     w_nat, _ = TrialRunner(evaluator("kuka_iiwa14", "cube", "native"), t).outcomes(g[:1])
     assert w_nat.tolist() == [[True, False, False]]
@@ -243,7 +243,7 @@ def test_mjx_trials_are_per_world_and_agree_with_native():
     b = jax.jit(jax.vmap(mjx_backend.make_rollout(ev.scene)))(jax.numpy.asarray(ctrl))
     for (path, x), y in zip(jax.tree_util.tree_leaves_with_path(a), jax.tree.leaves(b)):
         np.testing.assert_array_equal(np.asarray(x), np.asarray(y), err_msg=str(path))
-    t = _trials(ev, friction=[[1, 1, 1], [0.05, 1, 1], [1, 1, 1]], dxy=[[0, 0], [0, 0], [0, 0.08]])
+    t = _trials(ev, friction=[[1, 1, 1], [0.05, 1, 1], [1, 1, 1]], dxy=[[0, 0], [0, 0], [0.08, 0]])
     w_mjx, _ = MJXTrialRunner(ev, t, entries=1).outcomes(g[:1])
     w_nat, _ = TrialRunner(evaluator("kuka_iiwa14", "cube", "native"), t).outcomes(g[:1])
     assert w_nat.tolist() == [[True, False, False]]
