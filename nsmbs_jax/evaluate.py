@@ -106,7 +106,9 @@ class Evaluator:
 
     def pure(self, genomes) -> Outcome:
         """MJX and Warp only: jittable ``genomes [B, G] -> Outcome``, evaluated in chunks of
-        ``min(chunk, B)`` episodes (the last one padded), one after another (``lax.map``)."""
+        ``min(chunk, B)`` episodes (the last one padded), one after another (``lax.map``). A genome gets
+        the same bits in any batch of two chunks or more; a batch of one chunk compiles without the
+        loop and may round a reduction (the energy) differently in its last bit."""
         if self.backend not in JITTABLE:
             raise RuntimeError("Evaluator.pure is the MJX/Warp path; the native backend runs on host threads")
         B = genomes.shape[0]

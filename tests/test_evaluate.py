@@ -53,8 +53,9 @@ def test_fixture_mjx_agrees_with_native(key):
     touch flags, the grasped object's final position within 3 cm (where a held object settles in the
     hand is sensitive: on Pepper + mug native alone moved it 0.5 cm in y between MuJoCo 4.0.1 and 4.1.0,
     and MJX is 1.5 to 2 cm from either; a dropped object ends 10 cm or more away). A near miss that
-    knocks the object is chaotic (the tumble differs between float32 MJX and float64 C, and between jax
-    versions), so there only the resting place's neighbourhood, 10 cm, is asked; an untouched one must
+    knocks the object is chaotic (the tumble differs between float32 MJX and float64 C, between jax
+    versions and between CPUs: Pepper + pin's knocked pin ended within 10 cm on one x86 machine and 18 cm
+    apart on another with the same software), so there only the flags are asked; an untouched one must
     agree to 1 cm. A fixture found where no candidate agreed (``mjx_agrees`` false: the grasped sphere
     rolls differently in float32 MJX) is skipped, with that reason."""
     if not FIXTURES[key].get("mjx_agrees", True):
@@ -68,7 +69,8 @@ def test_fixture_mjx_agrees_with_native(key):
     assert bool(nat.touched[1]) == FIXTURES[key]["near_miss_touches"]
     b_mj, b_nat = np.asarray(mj.components[:, :3]), np.asarray(nat.components[:, :3])
     np.testing.assert_allclose(b_mj[0], b_nat[0], atol=0.03)
-    np.testing.assert_allclose(b_mj[1], b_nat[1], atol=0.1 if FIXTURES[key]["near_miss_touches"] else 0.01)
+    if not FIXTURES[key]["near_miss_touches"]:
+        np.testing.assert_allclose(b_mj[1], b_nat[1], atol=0.01)
 
 
 @pytest.mark.parametrize("key", sorted(f"{r}/{o}" for r, o in itertools.product(ROBOTS, OBJECTS)))
@@ -115,15 +117,17 @@ def test_native_deterministic_across_threads_and_batch():
 @pytest.mark.slow
 @pytest.mark.timeout(600)
 def test_mjx_deterministic_across_batch_size():
-    """A batch of 5 in chunks of 2 (the last one padded) gives each genome the bits of a batch of 2."""
+    """A batch of 5 in chunks of 2 (the last one padded) gives each genome the bits of a batch of 4, its
+    first two chunks. (A batch of one chunk compiles to another program, whose loop of one trip XLA
+    removes, and may round the energy differently in its last bit: ``Evaluator.pure``.)"""
     key = "kuka_iiwa14/cube" if "kuka_iiwa14/cube" in FIXTURES else FIX[0]
     r, o = key.split("/")
     g = fixture_genomes(key)
     ev = evaluator(r, o, "mjx")
-    a, b = ev(g), ev(np.concatenate([g, g, g[:1]]))
+    a, b = ev(np.concatenate([g, g])), ev(np.concatenate([g, g, g[:1]]))
     for x, y in zip(jax.tree.leaves(a), jax.tree.leaves(b)):
-        np.testing.assert_array_equal(np.asarray(x), np.asarray(y)[:2])
-        np.testing.assert_array_equal(np.asarray(x), np.asarray(y)[2:4])
+        np.testing.assert_array_equal(np.asarray(x), np.asarray(y)[:4])
+        np.testing.assert_array_equal(np.asarray(x)[:2], np.asarray(x)[2:4])
 
 
 @settings(max_examples=3, deadline=None)
