@@ -152,7 +152,7 @@ def _cmd_robustness(args):
     styles = ", ".join(f"{k} {v:.2f}" for k, v in r["by_style"].items())
     print(f"{r['robot']}/{r['object']}: {r['entries']} entries x {r['trials']} trials, mean robustness {r['mean']:.3f}, "
           f"{100 * r['share_at_least_0_8']:.1f} % at 0.8 or more" + (f" (by style: {styles})" if styles else "")
-          + f"; {r['seconds']:.1f} s, {r['episodes_per_s']:.0f} episodes/s -> {args.dir}/robustness.npz")
+          + f"; {r['seconds']:.1f} s, {r['episodes_per_s']:.3g} episodes/s -> {args.dir}/robustness.npz")
 
 
 def _cmd_export(args):
