@@ -197,57 +197,41 @@ def _trials(ev, **rows):
     return dataclasses.replace(t, **{k: np.asarray(v, np.float64) for k, v in rows.items()})
 
 
-@pytest.mark.slow
-@pytest.mark.timeout(900)
-def test_warp_trials_are_per_world_and_agree_with_native():
-    """On Warp's CPU device: with no perturbation a world's record is the plain warp rollout's, bit for
-    bit; worlds of one batch each take their own trial (the identity grasps, a slippery object and a
-    moved object do not), as the native trials do."""
-    pytest.importorskip("warp", reason="the warp backend needs warp-lang (in the test extra)")
-    from nsmbs_jax.robustness import WarpTrialRunner
-    from nsmbs_jax.rollout import warp_backend
-    ev = evaluator("kuka_iiwa14", "cube", "warp")
-    g = pair("kuka_iiwa14/cube")
-    none = draw(jax.random.PRNGKey(1), Perturbation.none(), 2, ev.scene.model.nu, ev.scene.n_dof)
-    runner = WarpTrialRunner(ev, none, entries=2)
-    wins, out = runner.outcomes(g)
-    assert wins.tolist() == [[True] * 2, [False] * 2]
-    ctrl, _ = ev.controls(np.repeat(g, 2, axis=0))
-    a = runner.rollout(jax.numpy.asarray(ctrl))
-    b = jax.jit(warp_backend.make_batch_rollout(ev.scene, 4))(jax.numpy.asarray(ctrl))
-    for (path, x), y in zip(jax.tree_util.tree_leaves_with_path(a), jax.tree.leaves(b)):
-        np.testing.assert_array_equal(np.asarray(x), np.asarray(y), err_msg=str(path))
-    t = _trials(ev, friction=[[1, 1, 1], [0.05, 1, 1], [1, 1, 1]], dxy=[[0, 0], [0, 0], [0.08, 0]])
-    w_warp, _ = WarpTrialRunner(ev, t, entries=1).outcomes(g[:1])
-    w_nat, _ = TrialRunner(evaluator("kuka_iiwa14", "cube", "native"), t).outcomes(g[:1])
-    assert w_nat.tolist() == [[True, False, False]]
-    assert w_warp.tolist() == w_nat.tolist()
-
-
-@pytest.mark.slow
-@pytest.mark.timeout(900)
-def test_mjx_trials_are_per_world_and_agree_with_native():
-    """MJX on the CPU: with no perturbation a world's record is the plain MJX rollout's, bit for bit;
-    worlds of one batch each take their own trial (the identity grasps, a slippery object and a
-    moved object do not), as the native trials do."""
-    from nsmbs_jax.robustness import MJXTrialRunner
+def _plain_batch_rollout(backend, scene, n):
+    """The backend's own rollout of ``n`` episodes, jitted: what a world of no perturbation must give."""
+    if backend == "warp":
+        from nsmbs_jax.rollout import warp_backend
+        return jax.jit(warp_backend.make_batch_rollout(scene, n))
     from nsmbs_jax.rollout import mjx_backend
-    ev = evaluator("kuka_iiwa14", "cube", "mjx")
+    return jax.jit(jax.vmap(mjx_backend.make_rollout(scene)))
+
+
+@pytest.mark.slow
+@pytest.mark.timeout(900)
+@pytest.mark.parametrize("backend", ["warp", "mjx"])
+def test_device_trials_are_per_world_and_agree_with_native(backend):
+    """On the CPU (Warp's CPU device, MJX's JAX): with no perturbation a world's record is the plain
+    rollout's of that backend, bit for bit; worlds of one batch each take their own trial (the identity
+    grasps, a slippery object and a moved object do not), as the native trials do."""
+    if backend == "warp":
+        pytest.importorskip("warp", reason="the warp backend needs warp-lang (in the test extra)")
+    from nsmbs_jax.robustness import RUNNERS
+    ev = evaluator("kuka_iiwa14", "cube", backend)
     g = pair("kuka_iiwa14/cube")
     none = draw(jax.random.PRNGKey(1), Perturbation.none(), 2, ev.scene.model.nu, ev.scene.n_dof)
-    runner = MJXTrialRunner(ev, none, entries=2)
+    runner = RUNNERS[backend](ev, none, entries=2)
     wins, out = runner.outcomes(g)
     assert wins.tolist() == [[True] * 2, [False] * 2]
     ctrl, _ = ev.controls(np.repeat(g, 2, axis=0))
     a = runner.rollout(jax.numpy.asarray(ctrl))
-    b = jax.jit(jax.vmap(mjx_backend.make_rollout(ev.scene)))(jax.numpy.asarray(ctrl))
+    b = _plain_batch_rollout(backend, ev.scene, 4)(jax.numpy.asarray(ctrl))
     for (path, x), y in zip(jax.tree_util.tree_leaves_with_path(a), jax.tree.leaves(b)):
         np.testing.assert_array_equal(np.asarray(x), np.asarray(y), err_msg=str(path))
     t = _trials(ev, friction=[[1, 1, 1], [0.05, 1, 1], [1, 1, 1]], dxy=[[0, 0], [0, 0], [0.08, 0]])
-    w_mjx, _ = MJXTrialRunner(ev, t, entries=1).outcomes(g[:1])
+    w_dev, _ = RUNNERS[backend](ev, t, entries=1).outcomes(g[:1])
     w_nat, _ = TrialRunner(evaluator("kuka_iiwa14", "cube", "native"), t).outcomes(g[:1])
     assert w_nat.tolist() == [[True, False, False]]
-    assert w_mjx.tolist() == w_nat.tolist()
+    assert w_dev.tolist() == w_nat.tolist()
 
 
 def test_mjx_world_rollout_refuses_other_fields():
