@@ -1,7 +1,7 @@
 """The paper's experiments to their budgets, window after window: whatever is unfinished goes on.
 
     python experiments/campaign.py run --out runs/campaign --minutes 25 [--experiments comparison ...]
-        [--backend warp] [--threads N] [--quick] [--background]
+        [--backend warp] [--threads N] [--quick] [--background] [--cells baxter-mug-nsmbs ...]
     python experiments/campaign.py status --out runs/campaign
     python experiments/campaign.py pack --out runs/campaign --parts DIR [--part-mb 16]
     python experiments/campaign.py unpack --parts DIR --out runs/campaign
@@ -13,7 +13,10 @@ stands at a checkpoint and the next ``run`` continues it, exactly (on the CPU th
 uninterrupted run). ``--background`` starts it as a process of its own session that outlives the
 shell which started it (log and pid in ``OUT/campaign-<experiments>.{log,pid}``), so a short call
 can start a window's work and later calls watch it with ``status``. Two campaigns on one host may
-share ``OUT`` if their ``--experiments`` differ (a GPU one, and a native one on the host's cores).
+share ``OUT`` if their ``--experiments`` or ``--cells`` differ (a GPU one, and a native one on the
+host's cores): ``--cells`` keeps only the named conditions (``robot-object-algo``, their run folders'
+names), and an experiment gets its report once all of its conditions are complete, by whichever
+campaign completes the last.
 
 ``pack`` writes the campaign's run folders, each with only its newest checkpoint, as one
 ``tar.gz`` cut into parts of at most ``--part-mb`` MiB with a manifest of SHA-256 sums; ``unpack``
@@ -51,6 +54,8 @@ def _parser():
     r.add_argument("--seeds", type=int, default=None, help="instead of each experiment's paper seeds")
     r.add_argument("--quick", action="store_true", help=f"smoke sizes: {QUICK}")
     r.add_argument("--background", action="store_true", help="start as a background process and return")
+    r.add_argument("--cells", nargs="+", default=None, metavar="ROBOT-OBJECT-ALGO",
+                   help="only these conditions of the experiments (named as their run folders)")
     r.add_argument("--at-most", type=int, default=None, metavar="N",
                    help="run each sweep at most N generations in this call (a window measured in generations)")
     s = sub.add_parser("status", help="each run's generations against its target")
@@ -70,8 +75,12 @@ def fail(msg):
     sys.exit(2)
 
 
-def tag(experiments):
-    return "+".join(experiments)
+def tag(experiments, cells=None):
+    return "+".join(experiments) + ("" if not cells else "@" + "+".join(sorted(cells)))
+
+
+def cell_name(cell):
+    return "-".join(cell)
 
 
 def run(a):
@@ -80,11 +89,16 @@ def run(a):
         fail(f"unknown experiment {', '.join(unknown)} (known: {', '.join(EXPERIMENTS)})")
     if a.minutes is not None and a.minutes <= 0:
         fail(f"--minutes must be positive, got {a.minutes}")
+    if a.cells:
+        known = {cell_name(c) for e in a.experiments for c in EXPERIMENTS[e]["cells"]}
+        wrong = [c for c in a.cells if c not in known]
+        if wrong:
+            fail(f"no condition {', '.join(wrong)} in {', '.join(a.experiments)} (its conditions: {', '.join(sorted(known))})")
     os.makedirs(a.out, exist_ok=True)
-    name = os.path.join(a.out, f"campaign-{tag(a.experiments)}")
+    name = os.path.join(a.out, f"campaign-{tag(a.experiments, a.cells)}")
     if a.background:
         if _alive(name + ".pid"):
-            fail(f"a campaign of {tag(a.experiments)} is already running in {a.out} (pid file {name}.pid)")
+            fail(f"a campaign of {tag(a.experiments, a.cells)} is already running in {a.out} (pid file {name}.pid)")
         argv = [sys.executable, os.path.abspath(__file__)] + [x for x in sys.argv[1:] if x != "--background"]
         with open(name + ".log", "ab") as log:
             proc = subprocess.Popen(argv, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
@@ -99,21 +113,24 @@ def run(a):
     t0 = time.time()
     for e in a.experiments:
         spec = EXPERIMENTS[e]
+        cells = [c for c in spec["cells"] if not a.cells or cell_name(c) in a.cells]
+        if not cells:
+            continue
         args = argparse.Namespace(quick=a.quick, generations=a.generations or spec["generations"],
                                   seeds=a.seeds or spec["seeds"], backend=a.backend, threads=a.threads)
         if deadline is not None and time.time() >= deadline:
             print(f"campaign: window over before {e}", flush=True)
             break
-        print(f"campaign: {e} ({spec['section']}), {len(spec['cells'])} conditions", flush=True)
+        print(f"campaign: {e} ({spec['section']}), {len(cells)} of its {len(spec['cells'])} conditions", flush=True)
         try:
-            summaries = sweep(configs(args, spec["cells"]), os.path.join(a.out, e), deadline=deadline,
-                              at_most=a.at_most)
+            summaries = sweep(configs(args, cells), os.path.join(a.out, e), deadline=deadline, at_most=a.at_most)
         except InputError as exc:
             fail(str(exc))
         complete = sum(s is not None and s["complete"] for s in summaries)
         print(f"campaign: {e}: {complete} of {len(summaries)} conditions complete, {time.time() - t0:.0f} s so far",
               flush=True)
-        if complete == len(summaries):
+        finished = {d for x, d, *_, done in progress(a.out) if x == e and done}
+        if all(cell_name(c) in finished for c in spec["cells"]):
             _report(os.path.join(a.out, e), spec["cells"])
     status(argparse.Namespace(out=a.out))
     return 0

@@ -302,7 +302,8 @@ def _folder_bytes(d):
 @pytest.mark.timeout(1500)
 def test_campaign_window_travels_in_parts_and_continues_exactly(tmp_path):
     """A window cut short after one generation, its runs packed into parts of about 10 KiB, unpacked in
-    another folder and continued there: every run ends with the records of the uninterrupted campaign."""
+    another folder and continued there by two campaigns of different conditions: every run ends with
+    the records of the uninterrupted campaign, and the experiment's report comes with the last one."""
     from nsmbs_jax.runs import checkpoint
     base = ["--experiments", "multi_robot", "--quick", "--backend", "native", "--threads", "2"]
     r = _campaign("run", "--out", tmp_path / "whole", *base)
@@ -320,9 +321,14 @@ def test_campaign_window_travels_in_parts_and_continues_exactly(tmp_path):
     for d in (tmp_path / "later" / "multi_robot").iterdir():
         if (d / "checkpoints").is_dir():
             assert len(checkpoint.available(str(d / "checkpoints"))) == 1  # only the newest travelled
-    r = _campaign("run", "--out", tmp_path / "later", *base)
+    r = _campaign("run", "--out", tmp_path / "later", *base, "--cells", "baxter-mug-nsmbs")
     assert r.returncode == 0, r.stderr[-2000:]
-    assert "done" in _campaign("status", "--out", tmp_path / "later").stdout
+    st = _campaign("status", "--out", tmp_path / "later").stdout
+    assert st.count("done") == 1 and "baxter-mug-nsmbs" in st.split("done")[0], st
+    assert not (tmp_path / "later" / "multi_robot" / "report").exists()  # two conditions still unfinished
+    r = _campaign("run", "--out", tmp_path / "later", *base, "--cells", "pepper-mug-nsmbs", "kuka_iiwa14-mug-nsmbs")
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert _campaign("status", "--out", tmp_path / "later").stdout.count("done") == 3
     for d in sorted((tmp_path / "whole" / "multi_robot").iterdir()):
         if (d / "config.json").exists():
             assert _folder_bytes(str(d)) == _folder_bytes(str(tmp_path / "later" / "multi_robot" / d.name)), d.name
@@ -332,6 +338,8 @@ def test_campaign_window_travels_in_parts_and_continues_exactly(tmp_path):
 def test_campaign_bad_input_is_one_line(tmp_path):
     r = _campaign("run", "--out", tmp_path, "--experiments", "nonsense")
     assert r.returncode == 2 and r.stderr.count("\n") == 1 and "unknown experiment nonsense" in r.stderr
+    r = _campaign("run", "--out", tmp_path, "--experiments", "multi_robot", "--cells", "baxter-teapot-nsmbs")
+    assert r.returncode == 2 and r.stderr.count("\n") == 1 and "no condition baxter-teapot-nsmbs in multi_robot" in r.stderr
     r = _campaign("unpack", "--parts", tmp_path / "none", "--out", tmp_path / "x")
     assert r.returncode == 2 and "has no manifest.json" in r.stderr
     (tmp_path / "p").mkdir()
