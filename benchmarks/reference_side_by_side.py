@@ -228,7 +228,8 @@ def _write(path, who, obj, rows, seconds, robot):
 
 def cmd_track(a):
     """Per control step: the endpoint, the 7 arm joints, a self-collision flag, then (``--object``) the
-    gripper's joints, the object's position and whether a contact link touches it."""
+    gripper's joints, the object's position, whether a contact link touches it and whether the robot
+    touches the table."""
     _mesh_stand_ins(a.grab, a.mesh_stand_in)
     env, ctrl = _reference_env(a.grab, {"gamepad": "dualshock"}.get(a.object, a.object), a.robot)
     genomes, out = np.load(a.genomes), {}
@@ -240,7 +241,8 @@ def cmd_track(a):
         for i in range(n_iter):
             _, _, _, inf = env.step(c.get_action(i))
             rows.append(list(inf["end effector position"]) + list(inf["joint positions"][:7]) + [bool(inf["autocollision"])]
-                        + list(inf["joint positions"][7:]) + list(inf["object position"]) + [bool(inf["touch"])])
+                        + list(inf["joint positions"][7:]) + list(inf["object position"]) + [bool(inf["touch"])]
+                        + [any(c[8] <= 0 for c in inf["contact robot table"])])  # Bullet lists points up to 2 cm apart
         out[str(k)] = rows
     if a.robot == "baxter":
         root = [0.0, -0.8, -0.07483]
@@ -268,7 +270,7 @@ def cmd_track_compare(a):
     root 0.925 m above the floor; its Kuka stands unrotated). Baxter's endpoint is ``left_gripper``,
     Kuka's its tool point; for a Kuka track, also the gripper's joints, the object's place (its centre
     of mass in both: exact for the cube and sphere, whose reference inertial frame is their centre) and
-    the first touch."""
+    the first touch and the first robot-table contact."""
     import mujoco
     from nsmbs_jax.evaluate import make_evaluator
     ref = json.load(open(a.track))
@@ -282,8 +284,9 @@ def cmd_track_compare(a):
     root = np.array(ref["root"])
     kuka = robot != "baxter"
     print("| genome | reference self-collides | endpoint distance, mean / max (mm) | joint difference, mean / max (rad) |"
-          + (" gripper joints after 1 s, max (rad) | object apart at the end (mm) | first touch, control step: theirs / ours |" if kuka else ""))
-    print("|---|---|---|---|" + ("---|---|---|" if kuka else ""))
+          + (" gripper joints after 1 s, max (rad) | object apart at the end (mm) | first touch, control step: theirs / ours |"
+             " first robot-table contact: theirs / ours |" if kuka else ""))
+    print("|---|---|---|---|" + ("---|---|---|---|" if kuka else ""))
     for k, rows in ref["episodes"].items():
         rows = np.array(rows, dtype=float)
         ctrl = np.asarray(ev.controls(genomes[int(k)][None])[0][0])
@@ -291,7 +294,11 @@ def cmd_track_compare(a):
         sc.reset(d)
         pos, q, g, ob, touch = [], [], [], [], []
         touch_geoms = set(np.flatnonzero(np.isin(m.geom_bodyid, _subtree(m, sc.touch_root_body)))) if kuka else set()
-        obj_geoms = set(np.flatnonzero(m.geom_bodyid == sc.object_body)) if kuka else set()
+        obj_bodies = _subtree(m, sc.object_body)  # the mug's parts are bodies of their own
+        obj_geoms = set(np.flatnonzero(np.isin(m.geom_bodyid, obj_bodies))) if kuka else set()
+        table_geoms = {m.geom("table").id} if kuka else set()
+        robot_geoms = set(np.flatnonzero((m.geom_bodyid != 0) & ~np.isin(m.geom_bodyid, obj_bodies))) if kuka else set()
+        on_table = []
         for t in range(sc.n_steps):
             d.ctrl[:] = ctrl[t]
             mujoco.mj_step(m, d)
@@ -302,6 +309,8 @@ def cmd_track_compare(a):
                 ob.append(d.subtree_com[sc.object_body].copy())  # theirs: the base's centre of mass
                 touch.append(any({int(c.geom1), int(c.geom2)} & touch_geoms and {int(c.geom1), int(c.geom2)} & obj_geoms
                                  for c in d.contact[:d.ncon]))
+                on_table.append(any({int(c.geom1), int(c.geom2)} & table_geoms and {int(c.geom1), int(c.geom2)} & robot_geoms
+                                    for c in d.contact[:d.ncon]))
         at = np.clip(((np.arange(n_iter) + 1) * sc.n_steps) // n_iter, 1, sc.n_steps) - 1  # each control step's end
         rel = rows[:, :3] - root
         theirs = (np.stack([rel[:, 1], -rel[:, 0], rel[:, 2] + sc.robot.base_pos[2]], 1) if not kuka
@@ -314,10 +323,10 @@ def cmd_track_compare(a):
             dg = np.abs(np.array(g)[at] - tg)[240:].max()  # after the reference's fingers have opened (1 s)
             o_theirs = rows[-1, 15:18] - root + np.array(sc.robot.base_pos)
             do = 1000 * np.linalg.norm(np.array(ob)[at[-1]] - o_theirs)
-            t_theirs = int(np.argmax(rows[:, 18])) if rows[:, 18].any() else -1
             ours_t = np.array(touch)[at]
-            t_ours = int(np.argmax(ours_t)) if ours_t.any() else -1
-            line += f" {dg:.3f} | {do:.1f} | {t_theirs} / {t_ours} |"
+            first = lambda f: (int(np.argmax(f)) if np.any(f) else "-")
+            table_theirs = first(rows[:, 19]) if rows.shape[1] > 19 else "?"
+            line += f" {dg:.3f} | {do:.1f} | {first(rows[:, 18])} / {first(ours_t)} | {table_theirs} / {first(np.array(on_table)[at])} |"
         print(line)
 
 

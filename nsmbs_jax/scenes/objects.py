@@ -18,6 +18,11 @@ from ..errors import InputError
 BOX, SPHERE, CAPSULE = mujoco.mjtGeom.mjGEOM_BOX, mujoco.mjtGeom.mjGEOM_SPHERE, mujoco.mjtGeom.mjGEOM_CAPSULE
 MUG_PARTS = ("inner", "outer", "bottom", "handle")
 
+#: Bullet collides a mesh as its convex parts grown by a collision margin: the reference's mug rests
+#: 0.9 mm above its mesh's bottom, and its handle's contact points lie that far outside the mesh. The
+#: shapes built here after the reference's meshes (the mug; Kuka's finger meshes in its URDF) carry it.
+BULLET_MESH_MARGIN = 0.0009
+
 
 @dataclass(frozen=True)
 class ObjectSpec:
@@ -75,9 +80,15 @@ def build_sphere(body):
 
 
 def build_mug(body, n_sides: int = 8):
-    """Octagonal mug, 8 cm wide, 11 cm tall, 6 mm wall split into an inner and an outer skin."""
-    r_out, t, height, bottom = 0.04, 0.003, 0.11, 0.006
-    apothem_out = r_out * np.cos(np.pi / n_sides)
+    """Octagonal mug with the reference's measures as Bullet collides them (``mug.obj`` at scale 0.0038,
+    measured from its 40 convex parts, each face out by :data:`BULLET_MESH_MARGIN`): 9.0 cm across the
+    body (the octagon's mean radius), 10.8 cm tall, a 7 mm wall split into an inner and an outer skin,
+    a 14 mm bottom, and a handle 15.2 mm thick that reaches 8.1 cm from the axis, its bars 2.6 and
+    8.5 cm above the bottom."""
+    e = BULLET_MESH_MARGIN
+    r_mean, t, height, bottom = 0.045 + e, (0.007 + 2 * e) / 2, 0.108 + 2 * e, 0.014 + 2 * e
+    apothem_out = r_mean / (np.log(1 / np.cos(np.pi / n_sides) + np.tan(np.pi / n_sides)) / (np.pi / n_sides))
+    r_out = apothem_out / np.cos(np.pi / n_sides)
     side = 2 * r_out * np.sin(np.pi / n_sides) + 0.002  # a little overlap closes the corners
     parts = {p: body.add_body(name=f"mug_{p}") for p in MUG_PARTS}
     m_wall = 0.2 * 0.3 / n_sides
@@ -94,13 +105,17 @@ def build_mug(body, n_sides: int = 8):
     for k in range(2):
         _geom(parts["bottom"], f"mug_bottom_{k}", BOX, (ab, ab, bottom / 2), (0, 0, bottom / 2), _zrot(k * np.pi / 4),
               mass=0.025, rgba=color["bottom"])
-    # the handle on the -y side (ObjectSpec.reference_yaw turns it as the reference's mug lies)
-    r_h, y0 = 0.0055, -(apothem_out + 0.002)
-    y1 = y0 - 0.03
+    # the handle on the -y side, against a face of the octagon (ObjectSpec.reference_yaw turns it as
+    # the reference's mug lies): two bars from the wall and a grip between them, capsules of the
+    # reference handle's thickness
+    r_h, z_low, z_high = 0.0076 + e, 0.026 + e, 0.085 + e
+    y0, y1 = -apothem_out, -(0.081 + e - r_h)  # the wall, the grip's axis
     hq = (np.cos(np.pi / 4), np.sin(np.pi / 4), 0, 0)  # capsule axis along y
-    _geom(parts["handle"], "mug_handle_top", CAPSULE, (r_h, 0.015), (0, (y0 + y1) / 2, 0.09), hq, mass=0.01, rgba=color["handle"])
-    _geom(parts["handle"], "mug_handle_bottom", CAPSULE, (r_h, 0.015), (0, (y0 + y1) / 2, 0.035), hq, mass=0.01, rgba=color["handle"])
-    _geom(parts["handle"], "mug_handle_grip", CAPSULE, (r_h, 0.0275), (0, y1, 0.0625), mass=0.01, rgba=color["handle"])
+    for name, z in (("top", z_high), ("bottom", z_low)):
+        _geom(parts["handle"], f"mug_handle_{name}", CAPSULE, (r_h, (y0 - y1) / 2), (0, (y0 + y1) / 2, z), hq, mass=0.01,
+              rgba=color["handle"])
+    _geom(parts["handle"], "mug_handle_grip", CAPSULE, (r_h, (z_high - z_low) / 2), (0, y1, (z_low + z_high) / 2), mass=0.01,
+          rgba=color["handle"])
 
 
 def build_pin(body):
@@ -140,7 +155,7 @@ OBJECTS: dict[str, ObjectSpec] = {
                        friction={"kuka_iiwa14": 0.8, "*": 0.5}),
     "sphere": ObjectSpec("sphere", 0.1, (0.055, 0.055, 0.055), build_sphere, "5.5 cm ball, 0.1 kg",
                          friction={"kuka_iiwa14": 0.7, "*": 0.8}),
-    "mug": ObjectSpec("mug", 0.2, (0.08, 0.12, 0.11), build_mug, "hollow mug with handle, 8 x 11 cm, 0.2 kg", has_parts=True,
+    "mug": ObjectSpec("mug", 0.2, (0.09, 0.126, 0.108), build_mug, "hollow mug with handle, 9 x 10.8 cm, 0.2 kg", has_parts=True,
                       contact_factor=2, friction={"*": 0.5}, gripper_slot={"baxter": 2}, reference_yaw=-np.pi / 2),
     "pin": ObjectSpec("pin", 0.1, (0.07, 0.07, 0.13), build_pin, "standing miniature bowling pin, 13 cm, 0.1 kg",
                       friction={"*": 1.0}, gripper_slot={"baxter": 2}),

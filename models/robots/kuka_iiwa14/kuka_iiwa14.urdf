@@ -7,8 +7,9 @@ joint by joint: finger pivots 0.089 m above link 7 and 0.024 m to the side of th
 and tips rotating about y with the SDF's ranges and efforts (10 N m), its masses (base 1.2 kg, fingers
 0.1, finger bases and tips 0.2), the tool point (end_effector_link) 0.195 m above the gripper base.
 The finger bases and tips are convex meshes there (finger_base_*.stl, finger_tip_*.stl): here one box
-each, whose inner face (towards the object) is the mesh's and whose outer face is the mesh's median
-outer extent. The SDF's gripper base has no collision shape; here it keeps its 5 x 5 x 10 cm box.
+each, whose inner face (towards the object) is the mesh hull's plus Bullet's collision margin on a
+mesh (0.9 mm: the reference's mug rests that far above its mesh's bottom), and whose outer face is the
+mesh's median outer extent. The SDF's gripper base has no collision shape; here it keeps its 5 x 5 x 10 cm box.
 Collision shapes are primitives: cylinders here become capsules of the same overall length in the
 project's URDF->MJCF converter; boxes stay boxes. Arm joint efforts are the reference's (grab-babling
 kuka_grasping.py: 50 N m, J1 100, J6 1), not model.urdf's 300.
@@ -130,8 +131,8 @@ kuka_grasping.py: 50 N m, J1 100, J6 1), not model.urdf's 300.
   </joint>
   <link name="left_finger_base">
     <inertial><origin xyz="0 0 0.03" rpy="0 0 0"/><mass value="0.2"/><inertia ixx="8.83333e-05" ixy="0" ixz="0" iyy="8.40667e-05" iyz="0" izz="9.06667e-06"/></inertial>
-    <collision><origin xyz="-0.0035 -0.0021 0.030" rpy="0 0 0"/><geometry><box size="0.029 0.0212 0.068"/></geometry></collision>
-    <visual><origin xyz="-0.0035 -0.0021 0.030" rpy="0 0 0"/><geometry><box size="0.029 0.0212 0.068"/></geometry></visual>
+    <collision><origin xyz="-0.0027 -0.0021 0.030" rpy="0 0 0"/><geometry><box size="0.0306 0.0212 0.068"/></geometry></collision>
+    <visual><origin xyz="-0.0027 -0.0021 0.030" rpy="0 0 0"/><geometry><box size="0.0306 0.0212 0.068"/></geometry></visual>
   </link>
   <joint name="left_finger_base_joint" type="fixed">
     <parent link="left_finger"/><child link="left_finger_base"/>
@@ -139,8 +140,8 @@ kuka_grasping.py: 50 N m, J1 100, J6 1), not model.urdf's 300.
   </joint>
   <link name="left_finger_tip">
     <inertial><origin xyz="0 0 0.026" rpy="0 0 0"/><mass value="0.2"/><inertia ixx="5.70833e-05" ixy="0" ixz="0" iyy="5.20833e-05" iyz="0" izz="8.33333e-06"/></inertial>
-    <collision><origin xyz="-0.00165 -0.00225 0.02575" rpy="0 0 0"/><geometry><box size="0.0157 0.0189 0.0515"/></geometry></collision>
-    <visual><origin xyz="-0.00165 -0.00225 0.02575" rpy="0 0 0"/><geometry><box size="0.0157 0.0189 0.0515"/></geometry></visual>
+    <collision><origin xyz="-0.00095 -0.00225 0.02575" rpy="0 0 0"/><geometry><box size="0.0171 0.0189 0.0515"/></geometry></collision>
+    <visual><origin xyz="-0.00095 -0.00225 0.02575" rpy="0 0 0"/><geometry><box size="0.0171 0.0189 0.0515"/></geometry></visual>
   </link>
   <joint name="left_base_tip_joint" type="revolute">
     <parent link="left_finger_base"/><child link="left_finger_tip"/>
@@ -161,8 +162,8 @@ kuka_grasping.py: 50 N m, J1 100, J6 1), not model.urdf's 300.
   </joint>
   <link name="right_finger_base">
     <inertial><origin xyz="0 0 0.03" rpy="0 0 0"/><mass value="0.2"/><inertia ixx="8.83333e-05" ixy="0" ixz="0" iyy="8.40667e-05" iyz="0" izz="9.06667e-06"/></inertial>
-    <collision><origin xyz="0.0020 -0.0040 0.030" rpy="0 0 0"/><geometry><box size="0.029 0.0217 0.068"/></geometry></collision>
-    <visual><origin xyz="0.0020 -0.0040 0.030" rpy="0 0 0"/><geometry><box size="0.029 0.0217 0.068"/></geometry></visual>
+    <collision><origin xyz="0.0012 -0.0040 0.030" rpy="0 0 0"/><geometry><box size="0.0306 0.0217 0.068"/></geometry></collision>
+    <visual><origin xyz="0.0012 -0.0040 0.030" rpy="0 0 0"/><geometry><box size="0.0306 0.0217 0.068"/></geometry></visual>
   </link>
   <joint name="right_finger_base_joint" type="fixed">
     <parent link="right_finger"/><child link="right_finger_base"/>
@@ -170,8 +171,8 @@ kuka_grasping.py: 50 N m, J1 100, J6 1), not model.urdf's 300.
   </joint>
   <link name="right_finger_tip">
     <inertial><origin xyz="0 0 0.026" rpy="0 0 0"/><mass value="0.2"/><inertia ixx="5.70833e-05" ixy="0" ixz="0" iyy="5.20833e-05" iyz="0" izz="8.33333e-06"/></inertial>
-    <collision><origin xyz="0.00165 -0.0022 0.02575" rpy="0 0 0"/><geometry><box size="0.0157 0.0189 0.0515"/></geometry></collision>
-    <visual><origin xyz="0.00165 -0.0022 0.02575" rpy="0 0 0"/><geometry><box size="0.0157 0.0189 0.0515"/></geometry></visual>
+    <collision><origin xyz="0.00085 -0.0022 0.02575" rpy="0 0 0"/><geometry><box size="0.0173 0.0189 0.0515"/></geometry></collision>
+    <visual><origin xyz="0.00085 -0.0022 0.02575" rpy="0 0 0"/><geometry><box size="0.0173 0.0189 0.0515"/></geometry></visual>
   </link>
   <joint name="right_base_tip_joint" type="revolute">
     <parent link="right_finger_base"/><child link="right_finger_tip"/>
