@@ -338,3 +338,40 @@ def test_objects_stand_where_the_reference_spawns_them(robot, where):
     yaw = scene.robot.reference_yaw
     np.testing.assert_allclose([np.cos(yaw) * h[0] + np.sin(yaw) * h[1], -np.sin(yaw) * h[0] + np.cos(yaw) * h[1]],
                                [-np.hypot(h[0], h[1]), 0.0], atol=1e-9)
+
+
+def _aabb(m, d, geoms):
+    """World-aligned bounds of boxes and capsules (corners, or segment ends padded by the radius)."""
+    pts = []
+    for g in geoms:
+        R, c, s = d.geom_xmat[g].reshape(3, 3), d.geom_xpos[g], m.geom_size[g]
+        if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_BOX:
+            pts += [c + R @ ((2 * np.array(k) - 1) * s) for k in np.ndindex(2, 2, 2)]
+        else:  # capsule: its axis ends, every direction padded by the radius
+            for e in (-1, 1):
+                pts += [c + e * s[1] * R[:, 2] + s[0] * np.array(u) for u in np.vstack([np.eye(3), -np.eye(3)])]
+    pts = np.array(pts)
+    return pts.min(0), pts.max(0)
+
+
+def test_mug_has_the_reference_meshs_measures_as_bullet_collides_them():
+    """The reference's mug.obj at scale 0.0038 (its 40 convex parts, measured): body 9.0 cm across,
+    10.8 cm tall, handle 15.2 mm thick reaching 8.1 cm from the axis; Bullet grows each face by its
+    0.9 mm mesh margin."""
+    from nsmbs_jax.scenes.objects import BULLET_MESH_MARGIN as e
+    scene = build_scene("kuka_iiwa14", "mug")  # handle along the world's -x
+    m, d = scene.model, mujoco.MjData(scene.model)
+    scene.reset(d)
+    mujoco.mj_kinematics(m, d)
+    part = lambda name: [g for g in range(m.ngeom) if m.body(int(m.geom_bodyid[g])).name == f"mug_{name}"]
+    axis = d.xpos[scene.object_body]
+    lo, hi = _aabb(m, d, part("outer") + part("handle") + part("bottom"))
+    assert hi[2] - lo[2] == pytest.approx(0.108 + 2 * e, abs=1e-4)
+    assert axis[0] - lo[0] == pytest.approx(0.081 + e, abs=2e-4)  # the handle's reach from the axis
+    blo, bhi = _aabb(m, d, part("outer"))
+    across = np.array([bhi[0] - blo[0], bhi[1] - blo[1]])  # an octagon: between its apothem and circumradius
+    r = 0.045 + e
+    assert np.all(across >= 2 * r * np.cos(np.pi / 8) - 1e-4) and np.all(across <= 2 * r / np.cos(np.pi / 8) + 4e-3)
+    hlo, hhi = _aabb(m, d, part("handle"))
+    assert hhi[1] - hlo[1] == pytest.approx(0.0152 + 2 * e, abs=1e-4)  # the handle's thickness
+    assert float(m.body_subtreemass[scene.object_body]) == pytest.approx(0.2)
