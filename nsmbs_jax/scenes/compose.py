@@ -348,10 +348,13 @@ def _build_spec(robot: RobotSpec, obj: ObjectSpec, options: SceneOptions) -> muj
         j = spec.joint(name)
         a.ctrlrange = [min(j.range), max(j.range)]
         a.forcerange = [-robot.gripper.force, robot.gripper.force]
-    # explicit self-collision pairs
+    # explicit self-collision pairs, but those the robot allows
+    allowed = {frozenset(pair) for pair in robot.allowed_self_contacts}
     for moving, partners in robot.self_collision:
         for mb in moving:
             for pb in partners:
+                if frozenset((mb, pb)) in allowed:
+                    continue
                 for g1 in spec.body(mb).geoms:
                     for g2 in spec.body(pb).geoms:
                         spec.add_pair(geomname1=g1.name, geomname2=g2.name, condim=1)

@@ -94,7 +94,8 @@ class RobotSpec:
         alone); None: ``hand_root``.
       static_links: robot links that never move (torso, pedestal, frozen arms): self-collision partners.
       self_collision: pairs (moving links, partner links) whose contact invalidates an episode.
-      allowed_self_contacts: link pairs whose contact is harmless (not tested at all).
+      allowed_self_contacts: link pairs whose contact is harmless: not tested, also where a
+        ``self_collision`` entry would pair them.
       episode_s: reference episode length T (seconds).
       control_steps: the control steps of the reference's episode (its controller sets new joint
         targets this many times in T): the knots of the authors' interpolation sit on them
@@ -210,7 +211,12 @@ ROBOTS: dict[str, RobotSpec] = {
             (("left_gripper_base",) + _BAXTER_FINGERS, ("left_upper_shoulder", "left_lower_shoulder")),
             (("left_upper_elbow_visual",), ("left_upper_forearm_visual",)),
         ),
-        allowed_self_contacts=tuple((a, b) for a in _BAXTER_FINGERS[:2] for b in _BAXTER_FINGERS[2:]),
+        # the fingers against each other, and the reference's disabled pairs among those tested here
+        # (baxter_grasping.py's disable_collision_pair): the elbow against the torso, a fingertip against
+        # the pedestal, the forearm against the head
+        allowed_self_contacts=tuple((a, b) for a in _BAXTER_FINGERS[:2] for b in _BAXTER_FINGERS[2:])
+        + (("left_upper_elbow_visual", "torso"), ("l_gripper_l_finger_tip", "pedestal"),
+           ("left_upper_forearm_visual", "collision_head_link_2")),
         episode_s=8.33,
         control_steps=200,  # 10 Bullet steps of 1/240 s each
         # the reference's scene (baxter_grasping.py, robot_grasping.py): the root 0.925 m above the floor,
