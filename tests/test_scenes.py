@@ -375,3 +375,18 @@ def test_mug_has_the_reference_meshs_measures_as_bullet_collides_them():
     hlo, hhi = _aabb(m, d, part("handle"))
     assert hhi[1] - hlo[1] == pytest.approx(0.0152 + 2 * e, abs=1e-4)  # the handle's thickness
     assert float(m.body_subtreemass[scene.object_body]) == pytest.approx(0.2)
+
+
+@pytest.mark.parametrize("robot", ["baxter", "kuka_iiwa14", "pepper"])
+def test_self_collision_pairs_leave_out_the_allowed_contacts(robot):
+    """Baxter's reference disables the elbow-torso, fingertip-pedestal and forearm-head pairs
+    (baxter_grasping.py); a self-collision entry that would pair such links tests them not."""
+    scene = build_scene(robot, "cube")
+    m = scene.model
+    body = lambda g: m.body(int(m.geom_bodyid[g])).name
+    tested = {frozenset((body(m.pair_geom1[i]), body(m.pair_geom2[i]))) for i in range(m.npair)}
+    allowed = {frozenset(p) for p in scene.robot.allowed_self_contacts}
+    assert tested and not tested & allowed
+    if robot == "baxter":
+        assert {frozenset(("left_upper_elbow_visual", "torso")), frozenset(("l_gripper_l_finger_tip", "pedestal"))} <= allowed
+        assert frozenset(("left_wrist", "right_arm_static")) in tested  # the rest of the entry stays
