@@ -227,7 +227,7 @@ def test_device_trials_are_per_world_and_agree_with_native(backend):
     b = _plain_batch_rollout(backend, ev.scene, 4)(jax.numpy.asarray(ctrl))
     for (path, x), y in zip(jax.tree_util.tree_leaves_with_path(a), jax.tree.leaves(b)):
         np.testing.assert_array_equal(np.asarray(x), np.asarray(y), err_msg=str(path))
-    t = _trials(ev, friction=[[1, 1, 1], [0.05, 1, 1], [1, 1, 1]], dxy=[[0, 0], [0, 0], [0.08, 0]])
+    t = _trials(ev, friction=[[1, 1, 1], [0.01, 1, 1], [1, 1, 1]], dxy=[[0, 0], [0, 0], [0.08, 0]])
     w_dev, _ = RUNNERS[backend](ev, t, entries=1).outcomes(g[:1])
     w_nat, _ = TrialRunner(evaluator("kuka_iiwa14", "cube", "native"), t).outcomes(g[:1])
     assert w_nat.tolist() == [[True, False, False]]
