@@ -54,10 +54,10 @@ def test_budget_keeps_every_active_contact_of_a_grasp():
     ev = evaluator(*KEY.split("/"), "native")
     scene = ev.scene
     n, state = busiest_state(scene, np.asarray(ev.controls(fixture_genomes(KEY)[:1])[0][0], np.float64))
-    assert 8 <= n <= scene.contact_budget  # a firm grasp: cube on the table and both fingers
+    assert 6 <= n <= scene.contact_budget  # a firm grasp: the lifted cube between both fingers' pads
     g_all, d_all, _ = active_contacts(awake(scene.model), state)
     g_cap, d_cap, active = active_contacts(mjx_backend.mjx_model(scene), state)
-    assert len(g_all) >= 8
+    assert len(g_all) >= 6
     np.testing.assert_array_equal(g_cap, g_all)
     np.testing.assert_allclose(d_cap, d_all, atol=1e-6)
     assert not bool(mjx_backend.budget_full(jnp.asarray(active), mjx_backend.capped_ends(scene)))

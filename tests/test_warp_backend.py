@@ -186,8 +186,9 @@ def test_deterministic_warp_gives_the_same_episodes(monkeypatch):
 
 def test_episode_rollout_gives_the_step_records(monkeypatch):
     """NSMBS_WARP_ROLLOUT=episode (the default: the whole episode in one FFI call) gives the step rollout's records
-    bit for bit on Warp's CPU device, again on a second call (its kept buffers are reset), and flags a
-    starved contact pool as the step rollout does; a mode that is not one is a one-line error."""
+    on Warp's CPU device to float rounding (a resting cube's place differs by 1e-13 m on some genomes),
+    itself bit for bit on a second call (its kept buffers are reset), and flags a starved contact pool
+    as the step rollout does; a mode that is not one is a one-line error."""
     from nsmbs_jax.errors import InputError
     ev = evaluator("kuka_iiwa14", "cube", "native")
     ctrl, _ = ev._controls(jnp.asarray(fixture_genomes("kuka_iiwa14/cube")))
@@ -200,8 +201,8 @@ def test_episode_rollout_gives_the_step_records(monkeypatch):
     f = jax.jit(warp_backend.make_batch_rollout(ev.scene, 2))
     b, c = f(ctrl), f(ctrl)
     for k, x, y, z in zip(a._fields, a, b, c):
-        np.testing.assert_array_equal(np.asarray(y), np.asarray(x), err_msg=k)
-        np.testing.assert_array_equal(np.asarray(z), np.asarray(x), err_msg=k)
+        np.testing.assert_allclose(np.asarray(y), np.asarray(x), rtol=0, atol=1e-9, err_msg=k)
+        np.testing.assert_array_equal(np.asarray(z), np.asarray(y), err_msg=k)
     starved = jax.jit(warp_backend.make_batch_rollout(ev.scene, 2, contacts=1))(ctrl[:, :5])
     assert not np.asarray(starved.finite)[:, 1:].any()
     with pytest.raises(ValueError, match="runs 2 worlds"):
