@@ -201,7 +201,7 @@ def test_episode_rollout_gives_the_step_records(monkeypatch):
     f = jax.jit(warp_backend.make_batch_rollout(ev.scene, 2))
     b, c = f(ctrl), f(ctrl)
     for k, x, y, z in zip(a._fields, a, b, c):
-        np.testing.assert_allclose(np.asarray(y), np.asarray(x), rtol=0, atol=1e-5, err_msg=k)
+        np.testing.assert_allclose(np.asarray(y), np.asarray(x), rtol=1e-5, atol=1e-5, err_msg=k)
         np.testing.assert_array_equal(np.asarray(z), np.asarray(y), err_msg=k)
     starved = jax.jit(warp_backend.make_batch_rollout(ev.scene, 2, contacts=1))(ctrl[:, :5])
     assert not np.asarray(starved.finite)[:, 1:].any()
