@@ -127,6 +127,10 @@ def _cmd_report(args):
     paths = report(args.dirs, args.output)
     for p in paths:
         print(f"wrote {p}")
+    paper = os.path.join(args.output, "paper.md")
+    if os.path.exists(paper):
+        with open(paper) as fh:
+            print("\nBeside the paper's numbers (SPEC §8):\n" + fh.read(), end="")
     with open(os.path.join(args.output, "stats.md")) as fh:
         print("\n" + fh.read(), end="")
 

@@ -259,7 +259,7 @@ def test_report(reference, tmp_path):
     paths = report([reference], str(tmp_path / "rep"))
     names = {os.path.basename(p) for p in paths}
     assert {"coverage.png", "sample_efficiency.png", "sample_efficiency_per_generation.png", "touched_per_generation.png",
-            "table.md", "table.csv"} <= names
+            "table.md", "table.csv", "per_generation.csv"} <= names
     assert all(os.path.getsize(p) > 100 for p in paths if "stats" not in p)
     assert "No pair" in open(tmp_path / "rep" / "stats.md").read()  # one condition: nothing to compare
 
@@ -276,6 +276,63 @@ def test_report_tests_conditions_against_each_other(reference, tmp_path):
     rows = json.load(open(tmp_path / "rep" / "stats.json"))
     assert {r["metric"] for r in rows} >= {"successes", "coverage", "sample_efficiency", "final_generation_sample_efficiency"}
     assert all(r["a"] == "nsmbs" and r["b"] == "ns" and r["n_a"] == r["n_b"] == 2 and r["p_holm"] == 1.0 for r in rows)
+
+
+def _fake_run(curves, algo="nsmbs", robot="baxter", obj="mug", styles=None, generations=None):
+    """A loaded run (``load_run``'s shape) with per-seed curves {generation: share}."""
+    seeds = [{"successes": 10 * (i + 1), "coverage": 0.01, "sample_efficiency": 0.1, "first_success_generation": 5 + i,
+              "seed": i} for i in range(len(curves))]
+    agg = {"style_shares": styles} if styles is not None else {}
+    return {"summary": {"algo": algo, "robot": robot, "object": obj, "seeds": seeds, "aggregate": agg,
+                        "generations": generations or max(max(c) for c in curves)},
+            "curves": {(0, i): c for i, c in enumerate(curves)}, "touch_curves": {}, "robustness": None}
+
+
+def test_window_efficiency_is_the_plain_mean_over_the_window_and_the_last_generations():
+    """The report's "successful children 381-400" and "last 20" columns, against plain loops; a run
+    that stops before generation 400 has no window value."""
+    from nsmbs_jax.report.figures import window_efficiency
+    rng = np.random.default_rng(3)
+    long = [{g: float(rng.uniform()) for g in range(0, 451)} for _ in range(3)]
+    short = [{g: float(rng.uniform()) for g in range(0, 391)}]
+    got = window_efficiency([_fake_run(long), _fake_run(short)])
+    want_at = np.mean([np.mean([c[g] for g in range(381, 401)]) for c in long])
+    want_end = np.mean([np.mean([c[g] for g in range(g_max - 19, g_max + 1)]) for c, g_max in
+                        [(c, 450) for c in long] + [(short[0], 390)]])
+    assert got["efficiency_381_400_pct"] == pytest.approx(100 * want_at)
+    assert got["efficiency_last_20_pct"] == pytest.approx(100 * want_end)
+    assert window_efficiency([_fake_run(short)])["efficiency_381_400_pct"] is None
+
+
+def test_per_generation_csv_holds_each_generation_every_run_reached(tmp_path):
+    """Mean and std over runs per generation (generation 0, the initial population, left out); runs of
+    different lengths meet at the shorter."""
+    import csv
+    from nsmbs_jax.report.figures import write_per_generation
+    a = {g: 0.1 * g for g in range(0, 6)}
+    b = {g: 0.3 for g in range(0, 4)}
+    path = write_per_generation({"nsmbs": [_fake_run([a, b])]}, str(tmp_path / "pg.csv"))
+    rows = list(csv.DictReader(open(path)))
+    assert [int(r["generation"]) for r in rows] == [1, 2, 3]
+    for r in rows:
+        g = int(r["generation"])
+        assert float(r["successful_children_pct_mean"]) == pytest.approx(100 * np.mean([0.1 * g, 0.3]), abs=1e-3)
+        assert float(r["successful_children_pct_std"]) == pytest.approx(100 * np.std([0.1 * g, 0.3]), abs=1e-3)
+
+
+def test_paper_table_sets_the_papers_numbers_beside_ours():
+    """A row per condition the paper gives numbers for, none for the others; the mug's styles beside
+    those the paper finds the robot can hold."""
+    from nsmbs_jax.report.paper import table
+    row = {"runs": 10, "generations": 900, "repertoire_mean": 9620.6, "repertoire_std": 4305.5,
+           "successful_run_rate_pct": 100.0, "efficiency_381_400_pct": 21.2, "style_handle_pct": 27.0,
+           "style_in-out_pct": 62.0, "style_out_pct": 0.7, "style_in_pct": 10.3}
+    md = table([row, dict(row, style_handle_pct=None)], [("nsmbs", "baxter", "mug"), ("ns", "baxter", "mug")])
+    lines = [x for x in md.splitlines() if x.startswith("| nsmbs") or x.startswith("| ns ")]
+    assert len(lines) == 1
+    assert "9621 +- 4306 | 13148 +- 4574" in lines[0] and "21.2 % | 25.0 %" in lines[0]
+    assert "10 of 10" in lines[0] and "27.0 / 62.0 / 0.7 / 10.3 %" in lines[0] and "handle, in-out, in" in lines[0]
+    assert table([row], [("random", "baxter", "mug")]) is None
 
 
 @settings(max_examples=60, deadline=None)

@@ -225,7 +225,9 @@ def report(dirs, out: str) -> list[str]:
                      "coverage_pct": 100 * np.mean([s["coverage"] for s in seeds]),
                      "sample_efficiency_pct": 100 * np.mean([s["sample_efficiency"] for s in seeds]),
                      "successful_run_rate_pct": 100 * np.mean([s["successes"] > 0 for s in seeds]),
-                     "first_success_generation": np.mean(fs) if fs else None})
+                     "first_success_generation": np.mean(fs) if fs else None,
+                     "first_success_median": float(np.median(fs)) if fs else None,
+                     **window_efficiency(rs), **style_columns(rs)})
         if scored:
             rows[-1]["robustness_mean"] = float(scored[g]["robustness"].mean()) if g in scored else None
     from .stats import compare, markdown
@@ -240,12 +242,67 @@ def report(dirs, out: str) -> list[str]:
         w = csv.DictWriter(fh, fieldnames=list(rows[0]))
         w.writeheader()
         w.writerows(rows)
+    written.append(write_per_generation(groups, os.path.join(out, "per_generation.csv")))
+    from .paper import table as paper_table
+    ptab = paper_table(rows, [(rs[0]["summary"]["algo"], rs[0]["summary"]["robot"], rs[0]["summary"]["object"])
+                              for rs in groups.values()])
+    if ptab is not None:
+        with open(os.path.join(out, "paper.md"), "w") as fh:
+            fh.write(ptab)
+        written.append(os.path.join(out, "paper.md"))
     md_p = os.path.join(out, "table.md")
     with open(md_p, "w") as fh:
         fh.write("| " + " | ".join(rows[0]) + " |\n|" + "---|" * len(rows[0]) + "\n")
         for r in rows:
             fh.write("| " + " | ".join(_fmt(v) for v in r.values()) + " |\n")
     return written + [csv_p, md_p, stats_p, os.path.join(out, "stats.json")]
+
+
+def window_efficiency(runs, window=(381, 400), last: int = 20) -> dict:
+    """The share of successful children a generation (%), averaged over ``window``'s generations
+    (the paper's "after 400 generations"; None where a run stops short of it) and over each run's
+    ``last`` generations, then over the runs."""
+    at, end = [], []
+    for r in runs:
+        for c in r["curves"].values():
+            gens = sorted(g for g in c if g > 0)
+            if not gens:
+                continue
+            inside = [c[g] for g in range(window[0], window[1] + 1) if g in c]
+            if len(inside) == window[1] - window[0] + 1:
+                at.append(np.mean(inside))
+            end.append(np.mean([c[g] for g in gens[-last:]]))
+    return {f"efficiency_{window[0]}_{window[1]}_pct": 100 * float(np.mean(at)) if at else None,
+            f"efficiency_last_{last}_pct": 100 * float(np.mean(end)) if end else None}
+
+
+def style_columns(runs) -> dict:
+    """The mug grasp styles' shares of the successful grasps (%), the mean over runs of each run's
+    shares (the summary's ``style_shares``); empty off the mug."""
+    from ..outcome import STYLES
+    if runs[0]["summary"]["object"] != "mug":
+        return {}
+    shares = [r["summary"]["aggregate"].get("style_shares", {}) for r in runs]
+    return {f"style_{st}_pct": 100 * float(np.mean([sh.get(st, 0.0) for sh in shares])) for st in STYLES[1:]}
+
+
+def write_per_generation(groups, path: str) -> str:
+    """``per_generation.csv``: for each group and generation that all its runs reached, the mean and
+    standard deviation over runs of the share of successful children and the mean share of
+    children touching the object (%), the compact record of a run's curves."""
+    with open(path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["group", "generation", "runs", "successful_children_pct_mean", "successful_children_pct_std",
+                    "touched_pct_mean"])
+        for g, rs in groups.items():
+            x, a = aligned([c for r in rs for c in r["curves"].values()])
+            xt, t = aligned([c for r in rs for c in r["touch_curves"].values()])
+            touch = dict(zip(xt.tolist(), (100 * t.mean(0)).tolist())) if xt.size else {}
+            for i, gen in enumerate(x.tolist()):
+                tv = touch.get(gen)
+                w.writerow([g.replace("\n", " "), gen, a.shape[0], f"{100 * a[:, i].mean():.3f}",
+                            f"{100 * a[:, i].std():.3f}", "" if tv is None else f"{tv:.3f}"])
+    return path
 
 
 def per_seed_metrics(runs) -> dict:
