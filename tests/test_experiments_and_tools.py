@@ -348,3 +348,57 @@ def test_campaign_bad_input_is_one_line(tmp_path):
                                                                          "sha256": "0" * 64}], "sha256": "0" * 64}))
     r = _campaign("unpack", "--parts", tmp_path / "p", "--out", tmp_path / "x")
     assert r.returncode == 2 and "does not match its SHA-256" in r.stderr and not (tmp_path / "x").exists()
+
+
+def _styles_friction():
+    sys.path.insert(0, os.path.join(ROOT, "experiments"))
+    import styles_friction
+    return styles_friction
+
+
+def test_styles_friction_sets_every_hand_contact_and_its_listed_pairs():
+    """Kuka lists its contact pairs, which hold their own friction: the hand's geoms and every pair with
+    one of them get mu_object x F, the table's pairs keep theirs."""
+    from helpers import evaluator
+    sf = _styles_friction()
+    ev = evaluator("kuka_iiwa14", "mug", "native")
+    m = __import__("copy").deepcopy(ev._native.sim_model)
+    before = m.pair_friction.copy()
+    sf.set_hand_friction(ev.scene, m, 0.3)
+    hand = sf.hand_geoms(ev.scene)
+    mu = ev.scene.obj.friction_for("kuka_iiwa14")
+    np.testing.assert_allclose(m.geom_friction[hand, 0], mu * 0.3)
+    from nsmbs_jax.scenes.compose import OBJECT
+    obj = np.flatnonzero(ev.scene.geom_class & OBJECT)
+    with_hand = np.isin(m.pair_geom1, hand) | np.isin(m.pair_geom2, hand)
+    hand_obj = with_hand & (np.isin(m.pair_geom1, obj) | np.isin(m.pair_geom2, obj))
+    assert hand_obj.any() and (with_hand & ~hand_obj).any() and (~with_hand).any()
+    np.testing.assert_allclose(m.pair_friction[hand_obj, :2], mu * 0.3)  # the object's own coefficient is tiny
+    larger = np.maximum(m.geom_friction[m.pair_geom1, 0], m.geom_friction[m.pair_geom2, 0])
+    np.testing.assert_allclose(m.pair_friction[with_hand, 0], larger[with_hand])  # e.g. the table's, where larger
+    np.testing.assert_array_equal(m.pair_friction[~with_hand], before[~with_hand])
+
+
+def test_styles_friction_replays_a_mug_grasp_that_a_slippery_hand_drops(tmp_path):
+    """Pepper + mug's fixture grasp, in its own style: held as the scene is built, dropped when the hand
+    links have a fiftieth of Bullet's default friction; bad input is one line and exit code 2."""
+    from helpers import evaluator, fixture_genomes
+    from nsmbs_jax.runs import repertoire
+    sf = _styles_friction()
+    g = fixture_genomes("pepper/mug")[:1].astype(np.float32)
+    out = evaluator("pepper", "mug", "native")(g)
+    assert bool(out.success[0]) and int(out.style[0]) > 0
+    d = tmp_path / "run"
+    d.mkdir()
+    json.dump({"robot": "pepper", "object": "mug", "interpolation": "cubic", "threads": 2}, open(d / "config.json", "w"))
+    repertoire.append_chunk(str(d / "repertoire.npz"), 0, 0, dict(
+        genome=g, b3=np.zeros((1, 3)), b4=np.zeros((1, 4)), seed=np.zeros(1, np.int32), generation=np.array([9], np.int32),
+        energy=np.ones(1), style=np.array([int(out.style[0])], np.int8), variant=np.zeros(1, np.int16)))
+    assert sf.main([str(d), "--link-friction", "0.01", "--threads", "2"]) == 0
+    rows = json.load(open(d / "styles_friction.json"))["rows"]
+    assert [(r["friction"], r["n"], r["success"], r["same_style"]) for r in rows] == [("as built", 1, 1, 1), ("link 0.01", 1, 0, 0)]
+    assert rows[1]["contact_friction"] == pytest.approx(0.5 * 0.01)
+    assert "| link 0.01 | 0.005 |" in open(d / "styles_friction.md").read()
+    r = subprocess.run([sys.executable, os.path.join(ROOT, "experiments", "styles_friction.py"), str(d), "--per-style", "0"],
+                       capture_output=True, text=True)
+    assert r.returncode == 2 and r.stderr.count("\n") == 1 and "--per-style must be positive" in r.stderr
