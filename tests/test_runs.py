@@ -75,6 +75,8 @@ def test_run_directory_format(reference):
     assert 0 < tm["steady_s_per_generation"] < tm["search_s"]  # native: one generation a chunk, 3 after the first
     assert 0 < tm["bookkeeping_s"] < tm["search_s"]
     assert [n for n, _ in tm["chunk_seconds"]] == [1, 1, 1, 1] and sum(t for _, t in tm["chunk_seconds"]) < tm["search_s"]
+    cfg = json.load(open(os.path.join(reference, "config.json")))
+    assert tm["versions"] == cfg["versions"] and tm["versions"]["mujoco"] == __import__("mujoco").__version__
 
 
 @pytest.mark.slow

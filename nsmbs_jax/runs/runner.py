@@ -456,7 +456,9 @@ def _append_timing(path, backend, runs, g0, g1, t_call, t_loop, chunk_s, evaluat
     search overlaps with the next chunk), ``chunk_seconds`` ([generations, seconds] of each chunk, to
     show whether a generation's cost changes as the run goes on), ``memory`` ([generation, host RSS
     MB, device MB in use or None] after each chunk: a long run's soak record), ``packed_with`` (the
-    run folders whose children were evaluated in the same batches, or None for a run alone)."""
+    run folders whose children were evaluated in the same batches, or None for a run alone),
+    ``versions`` (the software and device this call ran on, :func:`_versions`: a run continued
+    elsewhere records where each of its stretches ran; ``config.json`` keeps the first's)."""
     now = time.time()
     later = chunk_s[1:]
     steady = sum(s for _, s in later) / sum(n for n, _ in later) if later else None
@@ -466,7 +468,7 @@ def _append_timing(path, backend, runs, g0, g1, t_call, t_loop, chunk_s, evaluat
             "evaluations_per_s": evaluations / (now - t_loop) if now > t_loop and evaluations else None,
             "steady_s_per_generation": steady, "bookkeeping_s": bookkeeping_s,
             "chunk_seconds": [[int(n), s] for n, s in chunk_s], "memory": memory or [],
-            "packed_with": packed_with}
+            "packed_with": packed_with, "versions": _versions()}
     with open(path, "a") as fh:
         fh.write(json.dumps(line) + "\n")
 
