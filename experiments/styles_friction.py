@@ -6,8 +6,10 @@ sliding friction is the product of the two bodies' coefficients in the reference
 and its Pepper links have Bullet's default 0.5, so a Pepper-mug contact has 0.25; ours has 0.5
 (docs/fidelity.md, Pepper: the hand of primitives holds no cube at 0.25). This script replays a
 sample of a mug run's grasps of each style on the native backend, with the run's physics options,
-once as the scene is and once for each ``--link-friction`` F, every hand link then in contact with
-the object at ``mu_object * F``, and counts the grasps that still succeed in the same style.
+once as the scene is and once for each ``--link-friction`` F (``SceneOptions.hand_friction``: every
+hand link in contact with the object at ``mu_object * F``), and counts the grasps that still succeed
+in the same style. A run made with ``nsmbs run --hand-friction F`` searches at that friction from
+the start.
 
     python experiments/styles_friction.py runs/camp/multi_robot/pepper-mug-nsmbs [--link-friction 0.5]
         [--per-style 100] [--seed 0] [--threads N] [--out DIR]
@@ -20,27 +22,6 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-
-
-def hand_geoms(scene):
-    """The robot's geoms that can touch the object (the hand and finger classes)."""
-    import numpy as np
-    from nsmbs_jax.scenes.compose import FINGER, HAND
-    return np.flatnonzero((scene.geom_class & (HAND | FINGER)) != 0)
-
-
-def set_hand_friction(scene, model, link_friction: float):
-    """Gives every hand geom of ``model`` (a compiled model of ``scene``) the sliding friction
-    ``mu_object * link_friction``, in its geoms and in the contact pairs that list them (a pair holds
-    its own copy: the larger of its two geoms', MuJoCo's rule for geoms of equal priority)."""
-    import numpy as np
-    mu = scene.obj.friction_for(scene.robot.name) * scene.options.friction
-    g = hand_geoms(scene)
-    model.geom_friction[g, 0] = mu * link_friction
-    changed = np.isin(model.pair_geom1, g) | np.isin(model.pair_geom2, g)
-    for p in np.flatnonzero(changed):
-        f = max(model.geom_friction[model.pair_geom1[p], 0], model.geom_friction[model.pair_geom2[p], 0])
-        model.pair_friction[p, :2] = f
 
 
 def replay(ev, genomes, style):
@@ -74,15 +55,19 @@ def main(argv=None):
 
 
 def run(a):
+    import dataclasses
+
     import numpy as np
     from nsmbs_jax.errors import InputError
     from nsmbs_jax.evaluate import make_evaluator
     from nsmbs_jax.outcome import STYLES
     from nsmbs_jax.runs.folder import run_config, run_repertoire, scene_options
+    from nsmbs_jax.scenes.compose import FINGER, HAND
     cfg = run_config(a.run_dir)
     rep = run_repertoire(a.run_dir)
+    options = scene_options(cfg)
     ev = make_evaluator(cfg["robot"], cfg["object"], "native", threads=a.threads,
-                        interpolation=cfg.get("interpolation", "cubic"), options=scene_options(cfg))
+                        interpolation=cfg.get("interpolation", "cubic"), options=options)
     if not ev.scene.obj.has_parts:
         raise InputError(f"{a.run_dir} is a {cfg['object']} run: styles are read on the mug only")
     rng = np.random.default_rng(a.seed)
@@ -93,21 +78,16 @@ def run(a):
             drawn[name] = (s, np.sort(rng.choice(idx, min(a.per_style, idx.size), replace=False)))
     if not drawn:
         raise InputError(f"{a.run_dir}'s repertoire holds no styled grasp")
-    native = ev._native
-    base = {m: m.geom_friction.copy() for m in (native.sim_model, native.model)}
-    base_pairs = {m: m.pair_friction.copy() for m in (native.sim_model, native.model)}
-    mu = ev.scene.obj.friction_for(ev.scene.robot.name) * ev.scene.options.friction
-    ours = float(native.sim_model.geom_friction[hand_geoms(ev.scene), 0].max())
+    hand = (ev.scene.geom_class & (HAND | FINGER)) != 0
     rows = []
-    for label, f in [("as built", None)] + [(f"link {f:g}", f) for f in a.link_friction]:
-        for m in (native.sim_model, native.model):
-            m.geom_friction[:] = base[m]
-            m.pair_friction[:] = base_pairs[m]
-            if f is not None:
-                set_hand_friction(ev.scene, m, f)
-        contact = ours if f is None else mu * f
+    for f in [None] + list(a.link_friction):
+        e = ev if f is None else make_evaluator(cfg["robot"], cfg["object"], "native", threads=a.threads,
+                                                interpolation=cfg.get("interpolation", "cubic"),
+                                                options=dataclasses.replace(options, hand_friction=f))
+        label = "as built" if f is None else f"link {f:g}"
+        contact = float(e.scene.model.geom_friction[hand, 0].max())
         for name, (s, idx) in drawn.items():
-            succ, same, styles = replay(ev, rep["genome"][idx], s)
+            succ, same, styles = replay(e, rep["genome"][idx], s)
             rows.append({"friction": label, "contact_friction": round(contact, 4), "style": name, "n": int(idx.size),
                          "success": succ, "same_style": same, "styles": dict(zip(STYLES, styles))})
             print(f"{label} (contact {contact:g}): {name} {succ}/{idx.size} succeed, {same} in the same style", flush=True)

@@ -158,6 +158,9 @@ def test_solver_and_sleep_flags_set_the_physics():
     assert _run_config(p.parse_args(["run"])).sleep is True
     assert _run_config(p.parse_args(["run", "--interpolation", "quadratic-spline"])).interpolation == "quadratic-spline"
     assert _run_config(p.parse_args(["run"])).interpolation == "cubic"
+    cfg = _run_config(p.parse_args(["run", "--robot", "pepper", "--object", "mug", "--hand-friction", "0.5"]))
+    assert cfg.hand_friction == 0.5 and cfg.scene_options().hand_friction == 0.5 and cfg.to_dict()["hand_friction"] == 0.5
+    assert _run_config(p.parse_args(["run"])).scene_options().hand_friction is None
 
 
 def test_every_search_field_is_a_run_flag():

@@ -356,29 +356,6 @@ def _styles_friction():
     return styles_friction
 
 
-def test_styles_friction_sets_every_hand_contact_and_its_listed_pairs():
-    """Kuka lists its contact pairs, which hold their own friction: the hand's geoms and every pair with
-    one of them get mu_object x F, the table's pairs keep theirs."""
-    from helpers import evaluator
-    sf = _styles_friction()
-    ev = evaluator("kuka_iiwa14", "mug", "native")
-    m = __import__("copy").deepcopy(ev._native.sim_model)
-    before = m.pair_friction.copy()
-    sf.set_hand_friction(ev.scene, m, 0.3)
-    hand = sf.hand_geoms(ev.scene)
-    mu = ev.scene.obj.friction_for("kuka_iiwa14")
-    np.testing.assert_allclose(m.geom_friction[hand, 0], mu * 0.3)
-    from nsmbs_jax.scenes.compose import OBJECT
-    obj = np.flatnonzero(ev.scene.geom_class & OBJECT)
-    with_hand = np.isin(m.pair_geom1, hand) | np.isin(m.pair_geom2, hand)
-    hand_obj = with_hand & (np.isin(m.pair_geom1, obj) | np.isin(m.pair_geom2, obj))
-    assert hand_obj.any() and (with_hand & ~hand_obj).any() and (~with_hand).any()
-    np.testing.assert_allclose(m.pair_friction[hand_obj, :2], mu * 0.3)  # the object's own coefficient is tiny
-    larger = np.maximum(m.geom_friction[m.pair_geom1, 0], m.geom_friction[m.pair_geom2, 0])
-    np.testing.assert_allclose(m.pair_friction[with_hand, 0], larger[with_hand])  # e.g. the table's, where larger
-    np.testing.assert_array_equal(m.pair_friction[~with_hand], before[~with_hand])
-
-
 def test_styles_friction_replays_a_mug_grasp_that_a_slippery_hand_drops(tmp_path):
     """Pepper + mug's fixture grasp, in its own style: held as the scene is built, dropped when the hand
     links have a fiftieth of Bullet's default friction; bad input is one line and exit code 2."""

@@ -305,6 +305,34 @@ def test_every_object_contact_has_the_reference_product_of_frictions(robot, obj)
         assert mixed == pytest.approx(want), (m.geom(a).name, m.geom(b).name)
 
 
+@pytest.mark.parametrize("robot", ["kuka_iiwa14", "pepper"])
+def test_hand_friction_gives_every_hand_contact_one_link_coefficient(robot):
+    """``SceneOptions.hand_friction``: each hand-object contact has mu_object x F, in the geoms (Pepper,
+    MuJoCo's broadphase) and in the listed pairs the native backend steps (Kuka); the table's contacts
+    keep theirs; a bad value is one line."""
+    from nsmbs_jax.rollout.native import NativeEvaluator
+    from nsmbs_jax.scenes.compose import FINGER, HAND, OBJECT, TABLE_FRICTION
+    scene = build_scene(robot, "mug", SceneOptions(hand_friction=0.3))
+    m, mu = scene.model, scene.obj.friction_for(robot)
+    hand = np.flatnonzero(scene.geom_class & (HAND | FINGER))
+    np.testing.assert_allclose(m.geom_friction[hand, 0], mu * 0.3)
+    obj = np.flatnonzero(scene.geom_class == OBJECT)
+    for a, b in candidate_pairs(m):
+        if (a in obj) != (b in obj):
+            other = b if a in obj else a
+            want = mu * 0.3 if other in hand else mu * TABLE_FRICTION
+            assert max(m.geom_friction[a][0], m.geom_friction[b][0]) == pytest.approx(want)
+    sim = NativeEvaluator(scene, threads=1).sim_model
+    if scene.robot.listed_contacts:
+        in_hand = np.isin(sim.pair_geom1, hand) | np.isin(sim.pair_geom2, hand)
+        with_obj = np.isin(sim.pair_geom1, obj) | np.isin(sim.pair_geom2, obj)
+        np.testing.assert_allclose(sim.pair_friction[in_hand & with_obj, 0], mu * 0.3)
+        assert (in_hand & with_obj).any()
+    assert build_scene(robot, "mug").model.geom_friction[hand, 0].tolist() != m.geom_friction[hand, 0].tolist()
+    with pytest.raises(InputError, match="hand friction must be a number in"):
+        SceneOptions(hand_friction=-1.0)
+
+
 @pytest.mark.parametrize("robot,links", [("baxter", {"left_gripper_base", "l_gripper_l_finger", "l_gripper_l_finger_tip",
                                                       "l_gripper_r_finger", "l_gripper_r_finger_tip"}),
                                          ("kuka_iiwa14", {"left_finger", "left_finger_base", "left_finger_tip", "right_finger",

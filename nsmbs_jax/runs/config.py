@@ -29,6 +29,10 @@ class RunConfig:
     4); ``None`` takes the slot the reference used with the object (Baxter: 2 for the mug and the pin,
     3 otherwise). ``config.json`` records the slot that ran.
 
+    ``hand_friction`` gives every hand link one sliding coefficient in place of the robot's reference
+    values (``SceneOptions.hand_friction``; ``None``: the robot's), e.g. 0.5 for Pepper, the
+    reference's (Bullet's default), where the scene keeps 1.0.
+
     ``sleep`` is MuJoCo's sleeping on the CPU (``SceneOptions.sleep``): an untouched object at rest
     is not simulated, so the native backend runs faster; MJX and Warp run without it either way.
 
@@ -51,6 +55,7 @@ class RunConfig:
     ls_iterations: int = 10
     sleep: bool = True
     gripper_slot: int | None = None
+    hand_friction: float | None = None
     checkpoint_every: int = 10
     search: SearchConfig = field(default_factory=SearchConfig)
     vary: dict = field(default_factory=dict)
@@ -110,7 +115,7 @@ class RunConfig:
         """The physics options of the run's scene."""
         from ..scenes import SceneOptions
         return SceneOptions(iterations=self.iterations, ls_iterations=self.ls_iterations, sleep=self.sleep,
-                            gripper_slot=self.gripper_slot)
+                            gripper_slot=self.gripper_slot, hand_friction=self.hand_friction)
 
     def search_config(self) -> SearchConfig:
         """The static search configuration: ``k`` widened to the largest per-run ``k``."""

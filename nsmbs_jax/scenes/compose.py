@@ -68,6 +68,12 @@ class SceneOptions:
     82 % of the outcomes near the grasps
     (``benchmarks/solver_fidelity.py --variant euler``, benchmarks/RESULTS.md), so it
     is there to measure, not to use.
+
+    ``hand_friction`` replaces the reference's sliding coefficient of every hand link
+    (:attr:`~nsmbs_jax.scenes.robots.RobotSpec.link_friction`) with one value, so that a hand-object
+    contact has ``mu_object * hand_friction`` (Bullet's product; :data:`OBJECT_FRICTION`); ``None``
+    (the default) keeps each robot's. Pepper's links are 1.0 here where the reference leaves Bullet's
+    default 0.5 (docs/fidelity.md): ``hand_friction=0.5`` is the reference's Pepper-mug contact.
     """
 
     timestep: float = 0.005
@@ -78,6 +84,7 @@ class SceneOptions:
     sleep: bool = True
     integrator: str = "implicitfast"
     gripper_slot: int | None = None
+    hand_friction: float | None = None
 
     def __post_init__(self):
         from ..errors import InputError
@@ -91,6 +98,9 @@ class SceneOptions:
             raise InputError(f"integrator must be one of {', '.join(INTEGRATORS)}, got {self.integrator!r}")
         if self.gripper_slot is not None and (isinstance(self.gripper_slot, bool) or not isinstance(self.gripper_slot, int)):
             raise InputError(f"gripper slot must be an integer or none, got {self.gripper_slot!r}")
+        if self.hand_friction is not None and (isinstance(self.hand_friction, bool) or not isinstance(self.hand_friction, (int, float))
+                                               or not 0 < self.hand_friction <= 10):
+            raise InputError(f"hand friction must be a number in (0, 10] or none, got {self.hand_friction!r}")
 
 
 def gripper_slot(robot: RobotSpec, obj: ObjectSpec, options: SceneOptions) -> int | None:
@@ -265,7 +275,8 @@ def _build_spec(robot: RobotSpec, obj: ObjectSpec, options: SceneOptions) -> muj
             _set_class(g, cls)
             g.rgba = [0.55, 0.57, 0.62, 1] if cls not in (HAND, FINGER) else [0.25, 0.25, 0.28, 1]
             if cls in (HAND, FINGER):  # see OBJECT_FRICTION
-                g.friction = [mu_obj * robot.friction(body.name), 0.005, 0.0001]
+                link = robot.friction(body.name) if options.hand_friction is None else options.hand_friction
+                g.friction = [mu_obj * link, 0.005, 0.0001]
             else:
                 g.friction = [robot.friction(body.name), 0.005, 0.0001]
     # joints: armature and damping so position servos are stiff and stable at a 5 ms step
