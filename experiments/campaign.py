@@ -123,7 +123,8 @@ def run(a):
             break
         print(f"campaign: {e} ({spec['section']}), {len(cells)} of its {len(spec['cells'])} conditions", flush=True)
         try:
-            summaries = sweep(configs(args, cells), os.path.join(a.out, e), deadline=deadline, at_most=a.at_most)
+            summaries = sweep(configs(args, cells, spec.get("options")), os.path.join(a.out, e), deadline=deadline,
+                              at_most=a.at_most)
         except InputError as exc:
             fail(str(exc))
         complete = sum(s is not None and s["complete"] for s in summaries)

@@ -16,10 +16,13 @@ QUICK = dict(generations=3, seeds=2, mu=12, lam=6, k=3)
 
 ALGOS = tuple(ALGORITHMS)  # nsmbs, nsmbs-no-b2, nsmbs-no-b3, ns, map-elites, random, random-ea
 
-#: the paper's experiments: (robot, object, algorithm) cells and the paper's budget (generations, seeds)
+#: the paper's experiments: (robot, object, algorithm) cells, the paper's budget (generations, seeds)
+#: and, by robot, RunConfig fields that differ from the scene defaults. Pepper's hand links have
+#: Bullet's default 0.5 in the reference (a mug contact of 0.25) and 1.0 in the scene, which keeps a
+#: known Pepper + cube grasp; §V-A's Pepper runs with the reference's (docs/fidelity.md).
 EXPERIMENTS = {
     "multi_robot": dict(section="§V-A", cells=[(r, "mug", "nsmbs") for r in ("baxter", "pepper", "kuka_iiwa14")],
-                        generations=1000, seeds=10),
+                        generations=1000, seeds=10, options={"pepper": {"hand_friction": 0.5}}),
     "comparison": dict(section="§V-B", cells=[("baxter", "mug", a) for a in ALGOS], generations=2000, seeds=20),
     "objects": dict(section="§V-C", cells=[("baxter", o, "nsmbs") for o in ("cube", "sphere", "mug", "pin", "gamepad")],
                     generations=1000, seeds=10),
@@ -38,20 +41,22 @@ def parse(description, generations, seeds):
     return p.parse_args()
 
 
-def configs(args, cells):
-    """RunConfigs for (robot, object, algo) cells with the paper's sizes, or the quick ones."""
+def configs(args, cells, options=None):
+    """RunConfigs for (robot, object, algo) cells with the paper's sizes, or the quick ones; ``options``:
+    RunConfig fields by robot (an experiment's ``options``)."""
     q = args.quick
     search = dict(mu=QUICK["mu"], lam=QUICK["lam"], k=QUICK["k"], archive_size=200, archive_add=3, me_cells=50) if q else {}
     gens = QUICK["generations"] if q else args.generations
     seeds = QUICK["seeds"] if q else args.seeds
     return [RunConfig(robot=r, object=o, algo=a, seeds=seeds, generations=gens, backend=args.backend, threads=args.threads,
-                      checkpoint_every=max(1, min(50, gens)), search=SearchConfig(algo=a, **search)) for r, o, a in cells]
+                      checkpoint_every=max(1, min(50, gens)), search=SearchConfig(algo=a, **search),
+                      **(options or {}).get(r, {})) for r, o, a in cells]
 
 
-def execute(name, args, cells):
+def execute(name, args, cells, options=None):
     out = args.out or os.path.join("runs", name + ("-quick" if args.quick else ""))
     t = time.time()
-    summaries = sweep(configs(args, cells), out, overwrite=args.overwrite)
+    summaries = sweep(configs(args, cells, options), out, overwrite=args.overwrite)
     from nsmbs_jax.report.figures import report
     dirs = [os.path.join(out, f"{r}-{o}-{a}") for r, o, a in cells]
     paths = report(dirs, os.path.join(out, "report"))
