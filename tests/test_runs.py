@@ -280,6 +280,20 @@ def test_report_tests_conditions_against_each_other(reference, tmp_path):
     assert all(r["a"] == "nsmbs" and r["b"] == "ns" and r["n_a"] == r["n_b"] == 2 and r["p_holm"] == 1.0 for r in rows)
 
 
+def test_report_of_mug_and_other_objects_has_one_set_of_columns(reference, tmp_path):
+    """A report over a mug run and a cube run: one table, the style columns empty on the cube."""
+    import csv
+    from nsmbs_jax.report.figures import report
+    mug = tmp_path / "mug"
+    shutil.copytree(reference, mug)
+    s = json.load(open(mug / "summary.json"))
+    s["object"], s["aggregate"]["style_shares"] = "mug", {"handle": 0.25, "in-out": 0.75, "out": 0.0, "in": 0.0}
+    json.dump(s, open(mug / "summary.json", "w"))
+    report([reference, str(mug)], str(tmp_path / "rep"))
+    rows = list(csv.DictReader(open(tmp_path / "rep" / "table.csv")))
+    assert len(rows) == 2 and [r["style_in-out_pct"] for r in rows] == ["", "75.0"]
+
+
 def _fake_run(curves, algo="nsmbs", robot="baxter", obj="mug", styles=None, generations=None):
     """A loaded run (``load_run``'s shape) with per-seed curves {generation: share}."""
     seeds = [{"successes": 10 * (i + 1), "coverage": 0.01, "sample_efficiency": 0.1, "first_success_generation": 5 + i,

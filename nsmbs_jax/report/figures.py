@@ -278,10 +278,10 @@ def window_efficiency(runs, window=(381, 400), last: int = 20) -> dict:
 
 def style_columns(runs) -> dict:
     """The mug grasp styles' shares of the successful grasps (%), the mean over runs of each run's
-    shares (the summary's ``style_shares``); empty off the mug."""
+    shares (the summary's ``style_shares``); None off the mug (every row of a report has the columns)."""
     from ..outcome import STYLES
     if runs[0]["summary"]["object"] != "mug":
-        return {}
+        return {f"style_{st}_pct": None for st in STYLES[1:]}
     shares = [r["summary"]["aggregate"].get("style_shares", {}) for r in runs]
     return {f"style_{st}_pct": 100 * float(np.mean([sh.get(st, 0.0) for sh in shares])) for st in STYLES[1:]}
 
