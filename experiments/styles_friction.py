@@ -66,8 +66,11 @@ def run(a):
     cfg = run_config(a.run_dir)
     rep = run_repertoire(a.run_dir)
     options = scene_options(cfg)
-    ev = make_evaluator(cfg["robot"], cfg["object"], "native", threads=a.threads,
-                        interpolation=cfg.get("interpolation", "cubic"), options=options)
+
+    def evaluator(opts):  # the run's scene and physics on the native backend
+        return make_evaluator(cfg["robot"], cfg["object"], "native", threads=a.threads,
+                              interpolation=cfg.get("interpolation", "cubic"), options=opts)
+    ev = evaluator(options)
     if not ev.scene.obj.has_parts:
         raise InputError(f"{a.run_dir} is a {cfg['object']} run: styles are read on the mug only")
     rng = np.random.default_rng(a.seed)
@@ -81,9 +84,7 @@ def run(a):
     hand = (ev.scene.geom_class & (HAND | FINGER)) != 0
     rows = []
     for f in [None] + list(a.link_friction):
-        e = ev if f is None else make_evaluator(cfg["robot"], cfg["object"], "native", threads=a.threads,
-                                                interpolation=cfg.get("interpolation", "cubic"),
-                                                options=dataclasses.replace(options, hand_friction=f))
+        e = ev if f is None else evaluator(dataclasses.replace(options, hand_friction=f))
         label = "as built" if f is None else f"link {f:g}"
         contact = float(e.scene.model.geom_friction[hand, 0].max())
         for name, (s, idx) in drawn.items():
