@@ -294,6 +294,25 @@ def test_report_of_mug_and_other_objects_has_one_set_of_columns(reference, tmp_p
     assert len(rows) == 2 and [r["style_in-out_pct"] for r in rows] == ["", "75.0"]
 
 
+def test_report_keeps_runs_of_different_options_apart(reference, tmp_path):
+    """Two runs of one algorithm and scene at different hand frictions: two conditions, each labelled
+    with the option in which they differ, never pooled; options they share stay out of the label."""
+    import csv
+    from nsmbs_jax.report.figures import group_labels, load_run, report
+    other = tmp_path / "other"
+    shutil.copytree(reference, other)
+    cfg = json.load(open(other / "config.json"))
+    base_friction = cfg.get("hand_friction")
+    cfg["hand_friction"], cfg["threads"] = 0.5, 7  # threads do not make a condition
+    json.dump(cfg, open(other / "config.json", "w"))
+    labels = group_labels([load_run(reference), load_run(str(other))])
+    assert labels == [f"nsmbs\nhand_friction={base_friction}", "nsmbs\nhand_friction=0.5"]
+    assert group_labels([load_run(reference), load_run(reference)]) == ["nsmbs", "nsmbs"]
+    report([reference, str(other)], str(tmp_path / "rep"))
+    rows = list(csv.DictReader(open(tmp_path / "rep" / "table.csv")))
+    assert [r["group"] for r in rows] == [l.replace("\n", " ") for l in labels]
+
+
 def _fake_run(curves, algo="nsmbs", robot="baxter", obj="mug", styles=None, generations=None):
     """A loaded run (``load_run``'s shape) with per-seed curves {generation: share}."""
     seeds = [{"successes": 10 * (i + 1), "coverage": 0.01, "sample_efficiency": 0.1, "first_success_generation": 5 + i,

@@ -37,7 +37,34 @@ def load_run(d: str) -> dict:
     touch_curves = {run: {g: t / (evals[run][g] - evals[run][g - 1]) for g, t in c.items()
                           if g > 0 and g - 1 in evals[run] and evals[run][g] > evals[run][g - 1]}
                     for run, c in touched.items()}
-    return {"dir": d, "summary": summary, "curves": curves, "touch_curves": touch_curves, "robustness": _robustness(d)}
+    return {"dir": d, "summary": summary, "curves": curves, "touch_curves": touch_curves, "robustness": _robustness(d),
+            "options": _options(d)}
+
+
+# config.json's keys that do not change what a run finds (or that runs of one condition may differ in):
+# which seeds and how long, how many threads, how often it checkpoints, its software and the warp
+# backend's execution settings
+_NOT_CONDITION = {"robot", "object", "algo", "seeds", "seed", "generations", "threads", "checkpoint_every",
+                  "versions", "environment", "warp"}
+
+
+def _options(d: str) -> dict:
+    """A run's result-changing options from its ``config.json``, flat (``search.mu``); {} where the
+    folder has no config."""
+    try:
+        with open(os.path.join(d, "config.json")) as fh:
+            cfg = json.load(fh)
+    except (FileNotFoundError, json.JSONDecodeError):
+        return {}
+    flat = {}
+    for k, v in cfg.items():
+        if k in _NOT_CONDITION:
+            continue
+        if isinstance(v, dict) and v:
+            flat.update({f"{k}.{kk}": vv for kk, vv in v.items()})
+        else:
+            flat[k] = v
+    return flat
 
 
 def _robustness(d: str) -> dict | None:
@@ -92,8 +119,26 @@ def _width(labels) -> float:
     return max(4.0, len(labels) * max(1.3, 0.09 * longest + 0.3))
 
 
-def _label(s, labels_need_scene):
-    return f"{s['algo']}" + (f"\n{s['robot']}/{s['object']}" if labels_need_scene else "")
+def group_labels(runs) -> list[str]:
+    """One condition label per run: its algorithm, its robot/object where the runs span several
+    scenes, and every recorded option (``hand_friction``, ``search.mu``, the backend ...) in which
+    runs of the same algorithm and scene differ, so that runs of different conditions are never
+    pooled. Options are written only in the lines of the runs that differ (``key=value``)."""
+    scenes = {(r["summary"]["robot"], r["summary"]["object"]) for r in runs}
+    base = [f"{r['summary']['algo']}" + (f"\n{r['summary']['robot']}/{r['summary']['object']}" if len(scenes) > 1 else "")
+            for r in runs]
+    by_base = defaultdict(list)
+    for i, b in enumerate(base):
+        by_base[b].append(i)
+    labels = list(base)
+    for b, idx in by_base.items():
+        opts = [runs[i].get("options", {}) for i in idx]
+        keys = sorted({k for o in opts for k in o})
+        differ = [k for k in keys if len({json.dumps(o.get(k), sort_keys=True) for o in opts}) > 1]
+        for i, o in zip(idx, opts):
+            if differ:
+                labels[i] = b + "\n" + " ".join(f"{k}={o.get(k)}" for k in differ)
+    return labels
 
 
 def report(dirs, out: str) -> list[str]:
@@ -105,11 +150,9 @@ def report(dirs, out: str) -> list[str]:
     import matplotlib.pyplot as plt
 
     runs = [load_run(d) for d in dirs]
-    scenes = {(r["summary"]["robot"], r["summary"]["object"]) for r in runs}
-    need_scene = len(scenes) > 1
     groups = defaultdict(list)
-    for r in runs:
-        groups[_label(r["summary"], need_scene)].append(r)
+    for r, g in zip(runs, group_labels(runs)):
+        groups[g].append(r)
     fig_dir = os.path.join(out, "figures")
     os.makedirs(fig_dir, exist_ok=True)
     written = []
