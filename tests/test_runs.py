@@ -368,6 +368,11 @@ def test_paper_table_sets_the_papers_numbers_beside_ours():
     assert "9621 +- 4306 | 13148 +- 4574" in lines[0] and "21.2 % | 25.0 %" in lines[0]
     assert "10 of 10" in lines[0] and "27.0 / 62.0 / 0.7 / 10.3 %" in lines[0] and "handle, in-out, in" in lines[0]
     assert table([row], [("random", "baxter", "mug")]) is None
+    # a condition the report labels by an option keeps that label beside the scene
+    md = table([dict(row, group="nsmbs hand_friction=0.5")], [("nsmbs", "pepper", "mug")])
+    assert "| nsmbs pepper/mug hand_friction=0.5 |" in md
+    md = table([dict(row, group="nsmbs pepper/mug backend=native")], [("nsmbs", "pepper", "mug")])
+    assert "| nsmbs pepper/mug backend=native |" in md
 
 
 @settings(max_examples=60, deadline=None)

@@ -33,9 +33,18 @@ def _pct(v):
     return "-" if v is None else f"{v:.1f} %"
 
 
+def _condition(row: dict, algo: str, robot: str, obj: str) -> str:
+    """The row's report label where it names the scene, else algorithm, robot/object and the label's options."""
+    g = row.get("group")
+    if not g:
+        return f"{algo} {robot}/{obj}"
+    return g if f"{robot}/{obj}" in g else f"{algo} {robot}/{obj}" + g[len(algo):]
+
+
 def table(rows: list[dict], conditions: list[tuple]) -> str | None:
     """A markdown table of each report row beside the paper's numbers for its condition
-    (``conditions[i]`` = (algo, robot, object) of ``rows[i]``); None where no row has an anchor."""
+    (``conditions[i]`` = (algo, robot, object) of ``rows[i]``, named by the row's ``group`` where it has
+    one: the report's label, which names the options its runs differ in); None where no row has an anchor."""
     lines = ["| condition | generations (paper) | repertoire, ours | paper | successful children 381-400, ours | paper "
              "| runs with a grasp, ours | paper | mug styles, ours (handle / in-out / out / in) | styles the paper finds |",
              "|" + "---|" * 10]
@@ -53,7 +62,7 @@ def table(rows: list[dict], conditions: list[tuple]) -> str | None:
         possible = ", ".join(STYLES_POSSIBLE.get(robot, ())) if obj == "mug" else "-"
         n_runs = r["runs"]
         lines.append(
-            f"| {algo} {robot}/{obj} | {r['generations']} ({a['generations']}) "
+            f"| {_condition(r, algo, robot, obj)} | {r['generations']} ({a['generations']}) "
             f"| {r['repertoire_mean']:.0f} +- {r['repertoire_std']:.0f} | {'-' if rep is None else f'{rep[0]} +- {rep[1]}'} "
             f"| {_pct(r.get('efficiency_381_400_pct'))} | {_pct(a.get('efficiency_400_pct'))} "
             f"| {round(r['successful_run_rate_pct'] * n_runs / 100)} of {n_runs} "
