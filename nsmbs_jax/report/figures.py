@@ -49,12 +49,14 @@ _NOT_CONDITION = {"robot", "object", "algo", "seeds", "seed", "generations", "th
 
 
 def _options(d: str) -> dict:
-    """A run's result-changing options from its ``config.json``, flat (``search.mu``); {} where the
-    folder has no config."""
+    """A run's result-changing options from its ``config.json``, read as a resumed run reads it (fields
+    an older folder lacks take their defaults), flat (``search.mu``); {} where the folder has no
+    readable config."""
+    from ..runs.config import RunConfig
     try:
         with open(os.path.join(d, "config.json")) as fh:
-            cfg = json.load(fh)
-    except (FileNotFoundError, json.JSONDecodeError):
+            cfg = RunConfig.from_stored(json.load(fh)).to_dict()
+    except (FileNotFoundError, json.JSONDecodeError, InputError):
         return {}
     flat = {}
     for k, v in cfg.items():
