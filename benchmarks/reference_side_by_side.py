@@ -1,9 +1,12 @@
-"""The same random genomes in the authors' pybullet Baxter or Kuka environment and in ours: how often
-each touches and grasps the object, and how often the reference stops an episode at a self-collision.
+"""The same genomes in the authors' pybullet Baxter, Kuka or Pepper environment and in ours: how often
+each touches and grasps the object (on the mug: in which style), and how often the reference stops an
+episode at a self-collision (Pepper's never stops: their evaluation turns the check off for it).
 
 The reference side needs the authors' repository (``aamorel/grab-babling``, branch ``yakumo``, its
-``gym-grabbing`` folder) and a Python with pybullet 3.2.7, numpy, scipy and pyquaternion; it is not a
-dependency of nsmbs_jax. Their environment imports gym, scikit-learn, stable-baselines3 and torch for
+``gym-grabbing`` folder) and a Python with pybullet 3.2.7, numpy, scipy and pyquaternion; Pepper also
+needs qibullet 1.4.6 and its robot meshes in ``~/.qibullet`` (qibullet's own installer, which runs on
+Python 3.5 to 3.9: ``qibullet/robot_data/installers/meshes_installer_3X``, then its URDFs copied
+beside the meshes). None of it is a dependency of nsmbs_jax. Their environment imports gym, scikit-learn, stable-baselines3 and torch for
 learning code no episode runs: empty stand-ins are put in their place (torch's only where it is not
 installed). Three visual meshes their repository stores outside git (the Baxter torso and
 pedestal, the gripper with fingers, the gamepad's visual) may be missing from a checkout: pybullet
@@ -20,18 +23,24 @@ is drawn, never collided).
     python benchmarks/reference_side_by_side.py ours --object cube -g g.npy -o ours_cube.json
     # 4. the table
     python benchmarks/reference_side_by_side.py compare ref_*.json ours_*.json
+    # the grasps of a run, of one mug style: do they hold in the reference? (Pepper: --robot pepper)
+    python benchmarks/reference_side_by_side.py genomes --robot pepper --from-run RUN --style in-out --n 100 -o io.npy
+    PYBULLET_PYTHON benchmarks/reference_side_by_side.py reference --grab GRAB --robot pepper --object mug -g io.npy --interpolation cubic -o ref_io.json
+    python benchmarks/reference_side_by_side.py ours --robot pepper --object mug -g io.npy --run RUN -o ours_io.json
     # arm tracking: the reference's joints and endpoint at every control step, then ours against them
     PYBULLET_PYTHON benchmarks/reference_side_by_side.py track --grab GRAB -g g.npy --index 0 3 -o track.json
     python benchmarks/reference_side_by_side.py track-compare track.json -g g.npy
 
 Reference episodes follow their evaluation (``applynoveltygrasping.py``: Baxter 200 control steps of 10
-Bullet steps, Kuka 2000 of one, their quadratic keypoint controller started from the joint state, the gripper closed
-from the gripper gene's step on): touched = a contact of the object with one of their contact links
+Bullet steps, Kuka 2000 of one, Pepper 1500 of one with six joint genes a waypoint, their quadratic
+keypoint controller started from the joint state, the gripper closed from the gripper gene's step on): touched = a contact of the object with one of their contact links
 at any step; self-collision = a robot-robot contact outside their exclusion list, which ends the
 episode; grasped = their success test (no object-table, object-floor or robot-table contact, a
 contact link touching without penetration deeper than 5 mm at the last step; the first touch after
 closing within 1 s; the object on the table when closing), then 1 s with the arm held and the
-gripper closed, after which the same test must hold.
+gripper closed, after which the same test must hold. A mug grasp's style is read at the motion's
+last step from where their contact links touch the mug (:class:`MugParts`), as ours reads it from
+the part bodies it touches.
 """
 from __future__ import annotations
 
@@ -76,7 +85,12 @@ def _stand_ins():
 
 
 #: the reference's episode per robot (applynoveltygrasping.py): control steps, Bullet steps a control step
-EPISODE = {"baxter": (200, 10), "kuka_iiwa14": (2000, 1)}
+EPISODE = {"baxter": (200, 10), "kuka_iiwa14": (2000, 1), "pepper": (1500, 1)}
+#: joint genes a waypoint (GENE_PER_KEYPOINTS): Pepper's hip roll and five left-arm joints
+GENES = {"baxter": 7, "kuka_iiwa14": 7, "pepper": 6}
+#: robots whose episode the reference ends at a self-collision (Pepper's has AUTO_COLLIDE = False)
+STOPS_AT_SELF_COLLISION = {"baxter", "kuka_iiwa14"}
+STYLES = ("none", "handle", "in-out", "out", "in")  # nsmbs_jax.outcome.STYLES
 
 
 def _reference_env(grab: str, obj: str, robot: str = "baxter"):
@@ -93,6 +107,9 @@ def _reference_env(grab: str, obj: str, robot: str = "baxter"):
     if robot == "kuka_iiwa14":
         from gym_grabbing.envs.kuka_grasping import KukaGrasping
         return KukaGrasping(obj=obj, steps_to_roll=EPISODE[robot][1]), InterpolateKeyPointsGrip
+    if robot == "pepper":  # needs qibullet and its robot meshes (qibullet's installer puts them in ~/.qibullet)
+        from gym_grabbing.envs.pepper_grasping import PepperGrasping
+        return PepperGrasping(obj=obj, steps_to_roll=EPISODE[robot][1]), InterpolateKeyPointsGrip
     from gym_grabbing.envs.baxter_grasping import BaxterGrasping
     return BaxterGrasping(obj=obj, fixed_arm=False, steps_to_roll=EPISODE[robot][1]), InterpolateKeyPointsGrip
 
@@ -119,9 +136,50 @@ class CubicKeyPointsGrip:
         return np.append(np.clip(a, -1, 1), 1 if i < self.grip_time else -1)
 
 
-def _reference_episode(env, controller_cls, genome, n_iter=200, steps_per_action=10):
-    controller = controller_cls(genome, n_iter=n_iter, genes_per_keypoint=7, nb_keypoints=3,
+class MugParts:
+    """The part of the reference's mug that a contact point lies on, from where it lies in the mug's
+    frame: its axis is found from ``mug.obj`` as their URDF places it (the body's side away from the
+    handle 4.5 cm from the axis), then a point more than 5 cm from the axis is on the handle, one within
+    4.15 cm (the middle of the 7 mm wall) on the inner skin or, at most 16 mm up, the bottom, and the
+    rest on the outer skin; the bits are ours (``rollout.record``: inner 1, outer 2, bottom 4, handle 8)."""
+
+    R_OUT, R_HANDLE, R_MID, BOTTOM = 0.045, 0.05, 0.0415, 0.016
+
+    def __init__(self, env):
+        path = os.path.join(os.path.dirname(sys.modules["gym_grabbing.envs"].__file__), "objects", "mug", "mug.obj")
+        v = np.array([[float(x) for x in line.split()[1:4]] for line in open(path) if line.startswith("v ")])
+        c, s = np.cos(1.57), np.sin(1.57)  # mug.urdf's collision origin: rpy (1.57, 0, 1.57) = Rz Rx, and its scale
+        rot = np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]]) @ np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
+        w = v * 0.0038 @ rot.T
+        lo, hi = w.min(0), w.max(0)
+        self.axis = np.array([hi[0] - self.R_OUT, (lo[1] + hi[1]) / 2])  # the handle points to -x
+        self.z0, self.env = lo[2], env
+
+    def bits(self, links):
+        """Bitmask of the parts that the robot links ``links`` touch now."""
+        p, b = self.env.p, 0
+        pos, orn = p.getBasePositionAndOrientation(self.env.obj_id)
+        inv = p.invertTransform(pos, orn)
+        for c in p.getContactPoints(bodyA=self.env.robot_id, bodyB=self.env.obj_id):
+            if c[3] not in links:
+                continue
+            q = np.array(p.multiplyTransforms(*inv, c[6], (0, 0, 0, 1))[0])
+            r = np.hypot(*(q[:2] - self.axis))
+            b |= 8 if r > self.R_HANDLE else (4 if q[2] - self.z0 < self.BOTTOM else 1) if r < self.R_MID else 2
+        return b
+
+    @staticmethod
+    def style(bits):
+        """``nsmbs_jax.outcome.style_of`` on one bitmask."""
+        return 1 if bits & 8 else 2 if (bits & 3) == 3 else 4 if bits & 1 else 3 if bits else 0
+
+
+def _reference_episode(env, controller_cls, genome, n_iter=200, steps_per_action=10, genes=7, stops=True, parts=None):
+    """One episode as their evaluation runs it; ``stops``: a self-collision ends it (else it is only
+    recorded); ``parts``: a :class:`MugParts`, to read the grasp's style at the motion's last step."""
+    controller = controller_cls(genome, n_iter=n_iter, genes_per_keypoint=genes, nb_keypoints=3,
                                 initial=env.get_joint_state(position=True))
+    self_collided, style = False, 0
     touched, closed, closing, close_touch, table_at_close, touch_step = False, False, None, np.inf, False, -1
     for i in range(n_iter):
         _, r, _, inf = env.step(controller.get_action(i))
@@ -133,18 +191,26 @@ def _reference_episode(env, controller_cls, genome, n_iter=200, steps_per_action
             touched = True
             if closing:  # as theirs: a truth test, so closing at step 0 never counts a touch
                 close_touch, closing = i - closing, None
-        if inf["autocollision"]:
+        if inf["autocollision"] and stops:
             pairs = sorted({tuple(sorted((_link(env, c[3]), _link(env, c[4])))) for c in inf["contact robot robot"]
                             if set(c[3:5]) not in env.allowed_collision_pair})
             return dict(touched=touched, grasped=False, self_collision=True, stop_step=i, touch_step=touch_step,
                         pairs=[list(p) for p in pairs])
+        self_collided |= bool(inf["autocollision"])
+    if parts is not None:
+        style = parts.style(parts.bits(set(env.contact_ids)))
     grasp = bool(r) and close_touch < 240 / steps_per_action and table_at_close
     if grasp:
         hold = np.hstack((env.get_joint_state(position=True, normalized=True), -1))
         for _ in range(int(240 / steps_per_action)):
             _, r, _, inf = env.step(hold)
         grasp = bool(r)
-    return dict(touched=touched, grasped=grasp, self_collision=False, stop_step=-1, touch_step=touch_step)
+    row = dict(touched=touched, grasped=grasp, self_collision=False, stop_step=-1, touch_step=touch_step)
+    if not stops:
+        row["self_contact"] = self_collided
+    if parts is not None:
+        row["style"] = STYLES[style] if grasp else "none"
+    return row
 
 
 #: tool-point heights above the table at which a scripted approach closes, per object (metres)
@@ -163,6 +229,14 @@ def cmd_genomes(a):
         g = np.array([np.concatenate([scripted(scene, hs[i % len(hs)], rng, jitter=a.sigma)[0], [rng.uniform(-0.1, 0.1)]])
                       for i in range(a.n)])
         g = np.round(g, 3)
+    elif a.from_run:  # grasps a run found, of one style: does the reference hold them too?
+        from nsmbs_jax.outcome import STYLES as ours
+        from nsmbs_jax.runs.folder import run_repertoire
+        rep = run_repertoire(a.from_run)
+        idx = np.flatnonzero(rep["style"] == ours.index(a.style)) if a.style else np.flatnonzero(rep["style"] >= 0)
+        if not idx.size:
+            raise SystemExit(f"{a.from_run}'s repertoire holds no {a.style or ''} grasp")
+        g = rep["genome"][np.sort(rng.choice(idx, min(a.n, idx.size), replace=False))]
     elif a.near:  # neighbours of a known grasp: the pipelines' grasp physics, not only their arms
         fx = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "fixtures", "grasps.json")
         good = np.array(json.load(open(fx))[f"{a.robot}/{a.near}"]["good"])
@@ -170,7 +244,7 @@ def cmd_genomes(a):
         g[0] = good
         g = np.round(g, 3)
     else:
-        g = np.round(rng.uniform(-1, 1, (a.n, 22)), 3)  # 3 x 7 joints + the gripper gene, both robots
+        g = np.round(rng.uniform(-1, 1, (a.n, 3 * GENES[a.robot] + 1)), 3)  # 3 waypoints + the gripper gene
     np.save(a.output, g)
     print(f"wrote {a.output}: {g.shape}")
 
@@ -198,9 +272,11 @@ def cmd_reference(a):
     genomes = np.load(a.genomes)
     rows, t0 = [], time.time()
     n_iter, per = EPISODE[a.robot]
+    parts = MugParts(env) if a.object == "mug" else None
     for k, g in enumerate(genomes):
         env.reset(load="state")
-        rows.append(_reference_episode(env, ctrl, g, n_iter=n_iter, steps_per_action=per))
+        rows.append(_reference_episode(env, ctrl, g, n_iter=n_iter, steps_per_action=per, genes=GENES[a.robot],
+                                       stops=a.robot in STOPS_AT_SELF_COLLISION, parts=parts))
         if (k + 1) % 50 == 0:
             print(f"{k + 1}/{len(genomes)} episodes, {(k + 1) / (time.time() - t0):.2f} a second", flush=True)
     who = "reference (pybullet, grab-babling yakumo)" + (", cubic" if a.interpolation == "cubic" else "")
@@ -209,13 +285,25 @@ def cmd_reference(a):
 
 def cmd_ours(a):
     from nsmbs_jax.evaluate import make_evaluator
+    from nsmbs_jax.runs.folder import run_config, scene_options
+    from nsmbs_jax.scenes import SceneOptions
     genomes = np.load(a.genomes)
     t0 = time.time()
-    out = make_evaluator(a.robot, a.object, "native", threads=a.threads, interpolation=a.interpolation)(genomes)
+    opts, interp, who = SceneOptions(), a.interpolation, f"nsmbs_jax (native, {a.interpolation})"
+    if a.run:  # the run's scene, physics options and interpolation
+        cfg = run_config(a.run)
+        if (cfg["robot"], cfg["object"]) != (a.robot, a.object):
+            raise SystemExit(f"{a.run} is a {cfg['robot']} + {cfg['object']} run, not {a.robot} + {a.object}")
+        opts, interp = scene_options(cfg), cfg.get("interpolation", "cubic")
+        who = f"nsmbs_jax (native, {interp}, the run's options" + (f", hand friction {opts.hand_friction:g})" if opts.hand_friction else ")")
+    out = make_evaluator(a.robot, a.object, "native", threads=a.threads, interpolation=interp, options=opts)(genomes)
     # touched: any touch in T, also in an episode marked invalid (ours simulates on after a self-contact)
     rows = [dict(touched=bool(tt >= 0), grasped=bool(s), self_collision=not bool(v), stop_step=-1, touch_step=int(tt))
             for s, v, tt in zip(np.asarray(out.success), np.asarray(out.valid), np.asarray(out.t_touch))]
-    _write(a.output, f"nsmbs_jax (native, {a.interpolation})", a.object, rows, time.time() - t0, a.robot)
+    if a.object == "mug":
+        for r, st in zip(rows, np.asarray(out.style)):
+            r["style"] = STYLES[int(st)]
+    _write(a.output, who, a.object, rows, time.time() - t0, a.robot)
 
 
 def _write(path, who, obj, rows, seconds, robot):
@@ -232,16 +320,23 @@ def cmd_track(a):
     touches the table."""
     _mesh_stand_ins(a.grab, a.mesh_stand_in)
     env, ctrl = _reference_env(a.grab, {"gamepad": "dualshock"}.get(a.object, a.object), a.robot)
+    if a.interpolation == "cubic":
+        ctrl = CubicKeyPointsGrip
     genomes, out = np.load(a.genomes), {}
     n_iter, _ = EPISODE[a.robot]
+    n = GENES[a.robot]
+    # Pepper's endpoint: the wrist link's frame (their end effector, link 34, has no counterpart in ours)
+    wrist = next((i for i in range(env.p.getNumJoints(env.robot_id)) if _link(env, i) == "l_wrist"), None) \
+        if a.robot == "pepper" else None
     for k in a.index:
         env.reset(load="state")
-        c = ctrl(genomes[k], n_iter=n_iter, genes_per_keypoint=7, nb_keypoints=3, initial=env.get_joint_state(position=True))
+        c = ctrl(genomes[k], n_iter=n_iter, genes_per_keypoint=n, nb_keypoints=3, initial=env.get_joint_state(position=True))
         rows = []
         for i in range(n_iter):
             _, _, _, inf = env.step(c.get_action(i))
-            rows.append(list(inf["end effector position"]) + list(inf["joint positions"][:7]) + [bool(inf["autocollision"])]
-                        + list(inf["joint positions"][7:]) + list(inf["object position"]) + [bool(inf["touch"])]
+            end = env.p.getLinkState(env.robot_id, wrist)[4] if wrist is not None else inf["end effector position"]
+            rows.append(list(end) + list(inf["joint positions"][:n]) + [bool(inf["autocollision"])]
+                        + list(inf["joint positions"][n:]) + list(inf["object position"]) + [bool(inf["touch"])]
                         + [any(c[8] <= 0 for c in inf["contact robot table"])])  # Bullet lists points up to 2 cm apart
         out[str(k)] = rows
     if a.robot == "baxter":
@@ -251,7 +346,7 @@ def cmd_track(a):
         local = env.p.getDynamicsInfo(env.robot_id, -1)[3]
         root = list(env.p.multiplyTransforms(com, orn, *env.p.invertTransform(local, (0, 0, 0, 1)))[0])
     with open(a.output, "w") as fh:
-        json.dump(dict(robot=a.robot, object=a.object, root=root, episodes=out), fh)
+        json.dump(dict(robot=a.robot, object=a.object, interpolation=a.interpolation, root=root, episodes=out), fh)
     print(f"wrote {a.output}: {len(out)} episodes")
 
 
@@ -275,18 +370,25 @@ def cmd_track_compare(a):
     from nsmbs_jax.evaluate import make_evaluator
     ref = json.load(open(a.track))
     robot, obj = ref.get("robot", "baxter"), ref.get("object", "cube")
-    ev = make_evaluator(robot, obj, "native", threads=1, interpolation="quadratic-spline")
+    from nsmbs_jax.scenes import SceneOptions
+    opts = SceneOptions()
+    if a.run:  # the run's scene and physics options
+        from nsmbs_jax.runs.folder import run_config, scene_options
+        opts = scene_options(run_config(a.run))
+    ev = make_evaluator(robot, obj, "native", threads=1, interpolation=ref.get("interpolation", "quadratic-spline"), options=opts)
     sc, genomes = ev.scene, np.load(a.genomes)
     m = sc.model
-    body = m.body("left_gripper" if robot == "baxter" else sc.robot.ee_link).id
+    body = m.body({"baxter": "left_gripper", "pepper": "l_wrist"}.get(robot, sc.robot.ee_link)).id
     grip_q = [m.jnt_qposadr[m.joint(j).id] for j in sc.robot.gripper.joints]
-    n_iter = EPISODE[robot][0]
+    n_iter, n = EPISODE[robot][0], GENES[robot]
     root = np.array(ref["root"])
-    kuka = robot != "baxter"
+    kuka = robot != "baxter"  # Kuka and Pepper: the object, touches and table contacts too
+    grip = robot == "kuka_iiwa14"  # Pepper's hand: one joint of theirs against fourteen of ours, not compared
     print("| genome | reference self-collides | endpoint distance, mean / max (mm) | joint difference, mean / max (rad) |"
-          + (" gripper joints after 1 s, max (rad) | object apart at the end (mm) | first touch, control step: theirs / ours |"
+          + (" gripper joints after 1 s, max (rad) |" if grip else "")
+          + (" object apart at the end (mm) | first touch, control step: theirs / ours |"
              " first robot-table contact: theirs / ours |" if kuka else ""))
-    print("|---|---|---|---|" + ("---|---|---|---|" if kuka else ""))
+    print("|---|---|---|---|" + ("---|" if grip else "") + ("---|---|---|" if kuka else ""))
     for k, rows in ref["episodes"].items():
         rows = np.array(rows, dtype=float)
         ctrl = np.asarray(ev.controls(genomes[int(k)][None])[0][0])
@@ -312,21 +414,22 @@ def cmd_track_compare(a):
                 on_table.append(any({int(c.geom1), int(c.geom2)} & table_geoms and {int(c.geom1), int(c.geom2)} & robot_geoms
                                     for c in d.contact[:d.ncon]))
         at = np.clip(((np.arange(n_iter) + 1) * sc.n_steps) // n_iter, 1, sc.n_steps) - 1  # each control step's end
-        rel = rows[:, :3] - root
-        theirs = (np.stack([rel[:, 1], -rel[:, 0], rel[:, 2] + sc.robot.base_pos[2]], 1) if not kuka
-                  else rel + np.array(sc.robot.base_pos))
-        e = 1000 * np.linalg.norm(np.array(pos)[at] - theirs, axis=1)
-        dq = np.abs(np.array(q)[at] - rows[:, 3:10]).max(1)
-        line = f"| {k} | {'yes' if rows[:, 10].any() else 'no'} | {e.mean():.1f} / {e.max():.1f} | {dq.mean():.3f} / {dq.max():.3f} |"
-        if kuka:
-            tg = rows[:, 11:15][:, [0, 2, 1, 3]]  # theirs: left finger, left tip, right finger, right tip
+        c, s_ = np.cos(sc.robot.reference_yaw), np.sin(sc.robot.reference_yaw)
+        to_ours = lambda p: (p - root) @ np.array([[c, s_, 0], [-s_, c, 0], [0, 0, 1]]) + np.array(sc.robot.base_pos)
+        e = 1000 * np.linalg.norm(np.array(pos)[at] - to_ours(rows[:, :3]), axis=1)
+        dq = np.abs(np.array(q)[at] - rows[:, 3:3 + n]).max(1)
+        line = f"| {k} | {'yes' if rows[:, 3 + n].any() else 'no'} | {e.mean():.1f} / {e.max():.1f} | {dq.mean():.3f} / {dq.max():.3f} |"
+        g0 = 4 + n + (4 if grip else 1)  # the object's columns: after the gripper's joints (Pepper's: one)
+        if grip:
+            tg = rows[:, 4 + n:8 + n][:, [0, 2, 1, 3]]  # theirs: left finger, left tip, right finger, right tip
             dg = np.abs(np.array(g)[at] - tg)[240:].max()  # after the reference's fingers have opened (1 s)
-            o_theirs = rows[-1, 15:18] - root + np.array(sc.robot.base_pos)
-            do = 1000 * np.linalg.norm(np.array(ob)[at[-1]] - o_theirs)
+            line += f" {dg:.3f} |"
+        if kuka:
+            do = 1000 * np.linalg.norm(np.array(ob)[at[-1]] - to_ours(rows[-1, g0:g0 + 3]))
             ours_t = np.array(touch)[at]
             first = lambda f: (int(np.argmax(f)) if np.any(f) else "-")
-            table_theirs = first(rows[:, 19]) if rows.shape[1] > 19 else "?"
-            line += f" {dg:.3f} | {do:.1f} | {first(rows[:, 18])} / {first(ours_t)} | {table_theirs} / {first(np.array(on_table)[at])} |"
+            table_theirs = first(rows[:, g0 + 4]) if rows.shape[1] > g0 + 4 else "?"
+            line += f" {do:.1f} | {first(rows[:, g0 + 3])} / {first(ours_t)} | {table_theirs} / {first(np.array(on_table)[at])} |"
         print(line)
 
 
@@ -358,6 +461,19 @@ def cmd_compare(a):
         f = lambda k: "{} / {} / {}".format(*(sum(bool(x[k]) == u and bool(y[k]) == v for x, y in zip(d["ref"], d["ours"]))
                                                 for u, v in ((True, True), (True, False), (False, True))))
         print(f"| {o} | {f('self_collision')} | {f('touched')} | {f('grasped')} |")
+    styled = [r for r in res if r["object"] == "mug" and all("style" in x for x in r["episodes"])]
+    if styled:  # the mug's grasps by style, and genome by genome: held in the same style by both
+        print("\n| robot | pipeline | episodes | " + " | ".join(f"grasped {s}" for s in STYLES[1:]) + " |")
+        print("|---|---|---|" + "---|" * (len(STYLES) - 1))
+        for r in sorted(styled, key=lambda r: (r.get("robot", "baxter"), r["pipeline"])):
+            e = r["episodes"]
+            print(f"| {r.get('robot', 'baxter')} | {r['pipeline']} | {len(e)} | "
+                  + " | ".join(str(sum(x["grasped"] and x["style"] == s for x in e)) for s in STYLES[1:]) + " |")
+        ref = [r for r in styled if r["pipeline"].startswith("reference")]
+        ours = [r for r in styled if not r["pipeline"].startswith("reference")]
+        for x, y in ((x, y) for x in ref for y in ours if len(x["episodes"]) == len(y["episodes"])):
+            same = sum(u["grasped"] and v["grasped"] and u["style"] == v["style"] for u, v in zip(x["episodes"], y["episodes"]))
+            print(f"\n{x['pipeline']} vs {y['pipeline']}: {same} of {len(x['episodes'])} grasped in the same style by both")
 
 
 def main():
@@ -377,6 +493,9 @@ def main():
                    help="scripted approaches to this object from above (inverse kinematics to above it, at it "
                         "and lifted, the tool point jittered by --sigma m, closing at 45 to 55 %% of T, about when the authors' interpolation passes the second "
                         "waypoint)")
+    s.add_argument("--from-run", metavar="RUN_DIR", help="grasps drawn from this run's repertoire instead (as found, "
+                   "not rounded); replay them with `ours --run RUN_DIR`")
+    s.add_argument("--style", choices=["handle", "in-out", "out", "in"], help="with --from-run: grasps of this mug style only")
     s.add_argument("--sigma", type=float, default=0.05,
                    help="with --near: the neighbours' Gaussian spread; with --scripted: the tool point's (m)")
     s.add_argument("-o", "--output", required=True)
@@ -397,6 +516,7 @@ def main():
     s.add_argument("-o", "--output", required=True)
     s.add_argument("--threads", type=int, default=None)
     s.add_argument("--interpolation", **interp)
+    s.add_argument("--run", metavar="RUN_DIR", help="the scene options and interpolation of this run (its grasps: genomes --from-run)")
     s.set_defaults(func=cmd_ours)
     s = sub.add_parser("track")
     s.add_argument("--grab", required=True)
@@ -406,10 +526,12 @@ def main():
     s.add_argument("-g", "--genomes", required=True)
     s.add_argument("--index", type=int, nargs="+", required=True)
     s.add_argument("-o", "--output", required=True)
+    s.add_argument("--interpolation", **interp)
     s.set_defaults(func=cmd_track)
     s = sub.add_parser("track-compare")
     s.add_argument("track")
     s.add_argument("-g", "--genomes", required=True)
+    s.add_argument("--run", metavar="RUN_DIR", help="the scene options of this run")
     s.set_defaults(func=cmd_track_compare)
     s = sub.add_parser("compare")
     s.add_argument("files", nargs="+")

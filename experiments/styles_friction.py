@@ -3,8 +3,8 @@
 The paper finds that Pepper's hand cannot hold the mug `in-out` (one finger inside, the others
 outside), "the Pepper robot's weaker hand being unable to hold the mug this way". A contact's
 sliding friction is the product of the two bodies' coefficients in the reference (Bullet's rule),
-and its Pepper links have Bullet's default 0.5, so a Pepper-mug contact has 0.25; ours has 0.5
-(docs/fidelity.md, Pepper: the hand of primitives holds no cube at 0.25). This script replays a
+and its Pepper links have Bullet's default 0.5, so a Pepper-mug contact has 0.25; the scene's links
+have 1.0, a contact of 0.5 (docs/fidelity.md, Pepper). This script replays a
 sample of a mug run's grasps of each style on the native backend, with the run's physics options,
 once as the scene is and once for each ``--link-friction`` F (``SceneOptions.hand_friction``: every
 hand link in contact with the object at ``mu_object * F``), and counts the grasps that still succeed

@@ -97,6 +97,18 @@ def test_sleep_gain_runs_tiny(tmp_path):
     assert 0 <= row["near_flips"] <= 3 and row["near_touched"] <= 3
 
 
+def test_reference_mug_styles_read_as_ours():
+    """The side-by-side script names a reference grasp's style from the mug parts it touches with
+    the same rule as ``outcome.style_of`` (every bitmask of the four parts)."""
+    import jax.numpy as jnp
+    sys.path.insert(0, os.path.join(ROOT, "benchmarks"))
+    from reference_side_by_side import STYLES, MugParts
+    from nsmbs_jax.outcome import STYLES as OURS, style_of
+    assert STYLES == OURS
+    for bits in range(16):
+        assert MugParts.style(bits) == int(style_of(jnp.int32(bits))), bits
+
+
 def test_native_threads_runs_tiny(tmp_path):
     """The thread-scaling benchmark at a tiny size: a row per variant and thread count, raw the reference."""
     sys.path.insert(0, os.path.join(ROOT, "benchmarks"))

@@ -273,16 +273,18 @@ ROBOTS: dict[str, RobotSpec] = {
         description="SoftBank Pepper, HipRoll + left arm (6 DoF) + coupled multi-fingered hand",
         arm_joints=("HipRoll", "LShoulderPitch", "LShoulderRoll", "LElbowYaw", "LElbowRoll", "LWristYaw"),
         start_pose=(0.0, 1.58, 0.12, -1.23, -0.52, 0.0),  # NAOqi StandInit
-        speed_limits=(0.3, 0.5, 0.5, 0.5, 0.5, 0.5),
+        # the reference drives the arm with qibullet's setAngles at percentage_speed 1: each joint's
+        # position motor capped at the URDF's velocity (and effort, the servos' force range here)
+        speed_limits=(2.27032, 7.33998, 9.22756, 7.33998, 9.22756, 17.3835),
         arm_kp=(600, 60, 40, 30, 30, 5),
         arm_kv=(60, 6, 4, 3, 3, 0.5),
         gripper=GripperSpec(joints=_PEPPER_FINGERS, open=(0.872665,) * 14, closed=(0.0,) * 14, kp=0.5, force=0.144),
         ee_link="l_grasp_point",
         hand_root="l_wrist",
         touch_root="l_fingers",  # the reference's contact links 36-49: the 14 finger links
-        # the reference's links have Bullet's 0.5 (none set in qibullet's URDF); with it, the product on
-        # the cube and the mug is 0.25 and this hand of primitives holds nothing (docs/fidelity.md), so
-        # the fingers keep 1.0 and the object's own coefficient is the pair's
+        # the reference's links have Bullet's 0.5 (none set in qibullet's URDF): a cube or mug contact of
+        # 0.25; the scene's fingers have 1.0, so the object's own coefficient is the pair's, and
+        # SceneOptions(hand_friction=0.5) gives the reference's (docs/fidelity.md, Pepper)
         link_friction={"*": 1.0},
         static_links=("Tibia", "torso", "Head", "right_arm_static"),
         self_collision=(
@@ -302,9 +304,10 @@ ROBOTS: dict[str, RobotSpec] = {
         reference_yaw=-math.pi / 2,  # the reference's Pepper faces its world's +y
         # an empirical finding, not a proof: a fixture found later makes test_evaluate fail until this goes
         cannot_grasp={
-            "sphere": "no grasp in about 84,000 evaluations (NSMBS, 8 seeds x 80 to 250 generations; shaped-"
-                      "fitness climbs; scripted approaches by 6-D IK); the closed fingertips reach about 2 cm "
-                      "below the palm, less than the ball's 2.75 cm radius, and push the rolling ball out",
+            "sphere": "no grasp in 40,400 evaluations (NSMBS, 4 seeds x 200 generations), nor in about 84,000 "
+                      "with the joints capped lower (NSMBS, shaped-fitness climbs, scripted approaches by 6-D IK); "
+                      "the closed fingertips reach about 2 cm below the palm, less than the ball's 2.75 cm radius, "
+                      "and push the rolling ball out",
         },
     ),
 }
