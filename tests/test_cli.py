@@ -19,6 +19,20 @@ def err_line(capsys):
     return err[0]
 
 
+def test_every_subcommand_prints_its_help(capsys):
+    """``nsmbs CMD --help`` formats for every subcommand (a bare ``%`` in a help text breaks argparse)."""
+    import argparse
+    from nsmbs_jax.cli import build_parser
+    sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    for name in sub.choices:
+        if name == "bench":  # its arguments belong to benchmarks/throughput.py
+            continue
+        with pytest.raises(SystemExit) as e:
+            main([name, "--help"])
+        assert e.value.code == 0, name
+        assert "usage: nsmbs" in capsys.readouterr().out, name
+
+
 def test_scenes_table(capsys):
     assert main(["scenes"]) == 0
     out = capsys.readouterr().out

@@ -22,8 +22,8 @@ class RunConfig:
 
     ``iterations`` / ``ls_iterations`` cap the constraint solver and its line search (the scene's
     ``SceneOptions``). The reference is 20/10. On a GPU fewer iterations make a step cheaper; 6/6
-    keeps 13 of the 14 fixture grasps (it loses Pepper + mug's) and 91 % of the outcomes near them,
-    while 2/4 loses 13 (``benchmarks/solver_fidelity.py``).
+    keeps all 14 fixture grasps and 96 % of the outcomes near them, while 2/4 loses 12
+    (``benchmarks/solver_fidelity.py``).
 
     ``gripper_slot`` mounts the gripper's fingers in that slot (robots with finger slots, Baxter 1 to
     4); ``None`` takes the slot the reference used with the object (Baxter: 2 for the mug and the pin,
