@@ -371,10 +371,8 @@ def cmd_track_compare(a):
     ref = json.load(open(a.track))
     robot, obj = ref.get("robot", "baxter"), ref.get("object", "cube")
     from nsmbs_jax.scenes import SceneOptions
-    opts = SceneOptions()
-    if a.run:  # the run's scene and physics options
-        from nsmbs_jax.runs.folder import run_config, scene_options
-        opts = scene_options(run_config(a.run))
+    from nsmbs_jax.runs.folder import run_config, scene_options
+    opts = scene_options(run_config(a.run)) if a.run else SceneOptions()  # the run's scene and physics options
     ev = make_evaluator(robot, obj, "native", threads=1, interpolation=ref.get("interpolation", "quadratic-spline"), options=opts)
     sc, genomes = ev.scene, np.load(a.genomes)
     m = sc.model
