@@ -1,16 +1,18 @@
 """Genome -> open-loop joint targets (SPEC §3), as pure JAX functions.
 
 A genome ``theta`` in [-1, 1]^(3 n + 1) holds three joint-space waypoints and one gripper gene ``g``.
-The commanded targets are rate-limited to the robot's joint speed caps, then the gripper command
-switches from open to closed at ``t_grasp = floor((g + 1) / 2 * T)`` and never reopens; where the
-gripper has a motor model (``GripperSpec.gain`` / ``speed``) the command approaches the switched
-target as the reference's position motors do, at ``gain`` times the remaining distance a second, at
-most at ``speed``. After T the arm is frozen at its last command and the gripper stays closed for the extra hold second.
+The arm's command approaches the interpolated targets as the reference's position motors move their
+joints: each second by ``RobotSpec.arm_gain`` times the remaining distance (Bullet's default gain:
+24/s, a 42 ms time constant), at most at the robot's joint speed caps (without a gain: at the cap
+until it is there). The gripper command switches from open to closed at
+``t_grasp = floor((g + 1) / 2 * T)`` and never reopens, and approaches the switched target the same
+way (``GripperSpec.gain`` / ``speed``). After T the arm is frozen at its last command and the gripper
+stays closed for the extra hold second.
 
-Each arm servo's command leads its target by ``kv / kp`` times the target's rate: a position servo's
-damping pulls towards zero speed, so a plain target lags a moving one by ``kv / kp`` times its speed
-(0.05 rad on Baxter's wrist at 0.52 rad/s); with the lead the servo tracks the moving target (a PD on
-the tracking error), as the reference's position motors do (docs/fidelity.md).
+Each arm servo's command leads that path by ``kv / kp`` times its rate: a position servo's damping
+pulls towards zero speed, so a plain target lags a moving one by ``kv / kp`` times its speed (0.05
+rad on Baxter's wrist at 0.52 rad/s); with the lead the servo follows the motor's path (a PD on the
+tracking error), as the reference's joints do (docs/fidelity.md).
 """
 from __future__ import annotations
 
@@ -44,6 +46,7 @@ class PolicyParams:
     lead: np.ndarray | None = None  # [n] velocity lead of the servo commands (s): the arm servos' kv / kp
     grip_gain: float | None = None  # the gripper command's approach rate (1/s), None: it jumps
     grip_vmax: float | None = None  # cap on the gripper command's speed (units a second), None: no cap
+    arm_gain: float | None = None  # the arm command's approach rate (1/s), None: it moves at its cap
 
     @classmethod
     def from_scene(cls, scene, interpolation: str = "cubic") -> "PolicyParams":
@@ -59,7 +62,7 @@ class PolicyParams:
                    grip_open=np.array(r.gripper.open, float), grip_closed=scene.ctrl_closed_grip,
                    interpolation=interpolation, spline_basis=basis,
                    lead=np.asarray(r.arm_kv, float) / np.asarray(r.arm_kp, float), grip_gain=r.gripper.gain,
-                   grip_vmax=r.gripper.speed)
+                   grip_vmax=r.gripper.speed, arm_gain=r.arm_gain)
 
     @property
     def n_dof(self) -> int:
@@ -157,7 +160,10 @@ def controls(theta, p: PolicyParams):
     else:
         norm = quadratic_spline_targets(wp, start_norm, p.spline_basis)
     q_star = denormalize(norm, lower, upper)
-    q_cmd = rate_limit(q_star, start, jnp.asarray(p.vmax) * p.dt)  # [T, n]
+    if p.arm_gain is None:
+        q_cmd = rate_limit(q_star, start, jnp.asarray(p.vmax) * p.dt)  # [T, n]
+    else:
+        q_cmd = motor_approach(q_star, start, p.dt, p.arm_gain, np.asarray(p.vmax))
     q_cmd = jnp.concatenate([start[None], q_cmd[:-1]], axis=0)  # ctrl at step k aims at the target of step k
     q_cmd = jnp.concatenate([q_cmd, jnp.repeat(q_cmd[-1:], p.n_hold, axis=0)], axis=0)
     if p.lead is not None:  # the servo's damping then acts on the error's rate, not on the joint's speed

@@ -24,8 +24,9 @@ def ref_controls(theta, p):
         tgt.append(lo + (knots[seg] + (knots[seg + 1] - knots[seg]) * h + 1) / 2 * (hi - lo))
     q = start.copy()
     cmd = [start.copy()]
+    frac = 1.0 if p.arm_gain is None else min(1.0, p.arm_gain * p.dt)  # the reference's motor approach
     for k in range(T - 1):
-        q = q + np.clip(tgt[k] - q, -p.vmax * p.dt, p.vmax * p.dt)
+        q = q + np.clip(frac * (tgt[k] - q), -p.vmax * p.dt, p.vmax * p.dt)
         cmd.append(q.copy())
     cmd += [cmd[-1]] * p.n_hold
     cmd = np.array(cmd)
@@ -114,13 +115,29 @@ def test_fingers_close_as_the_reference_motors(seed, robot):
 
 def test_waypoints_are_reached_without_speed_cap(params):
     import dataclasses
-    fast = dataclasses.replace(params, vmax=np.full(params.n_dof, 1e6))
+    fast = dataclasses.replace(params, vmax=np.full(params.n_dof, 1e6), arm_gain=None)
     th = np.random.default_rng(3).uniform(-1, 1, 3 * params.n_dof + 1)
     ctrl = np.asarray(controls(jnp.asarray(th), fast)[0])[:, fast.arm_act]
     T = fast.n_steps
     for i, k in enumerate((T // 3, 2 * T // 3, T)):
         want = denormalize(th[i * fast.n_dof:(i + 1) * fast.n_dof], fast.lower, fast.upper)
         np.testing.assert_allclose(ctrl[k - 1 + 1 if k < T else T], want, atol=1e-3)
+
+
+def test_arm_command_trails_a_ramp_by_the_motor_time_constant(params):
+    """Bullet's position motor on a target moving at v (under the cap): speed gain x distance, so the
+    joint settles v / gain behind it (42 ms at 24/s) and moves at v; every robot's arm has it."""
+    from nsmbs_jax.policy import motor_approach
+    for robot in ("baxter", "kuka_iiwa14", "pepper"):
+        assert PolicyParams.from_scene(build_scene(robot, "cube")).arm_gain == 24.0
+    dt, v, gain = params.dt, 0.1, params.arm_gain
+    t = np.arange(1, 2001) * dt
+    q = np.asarray(motor_approach(jnp.asarray(v * t[:, None]), jnp.zeros(1), dt, gain, np.array([0.5])))[:, 0]
+    frac = gain * dt  # the discrete step's steady lag: v dt (1 - frac) / frac
+    np.testing.assert_allclose(v * t[-1] - q[-1], v * dt * (1 - frac) / frac, rtol=1e-3)
+    assert v / gain - 1.01 * v * dt < v * t[-1] - q[-1] < v / gain  # the continuous motor's v / gain, within a step
+    fast = np.asarray(motor_approach(jnp.asarray(10.0 * t[:, None]), jnp.zeros(1), dt, gain, np.array([0.5])))[:, 0]
+    np.testing.assert_allclose(np.diff(fast), 0.5 * dt, atol=1e-6)  # a target faster than the cap: the cap
 
 
 def test_grasp_step_mapping():

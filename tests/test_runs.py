@@ -205,6 +205,24 @@ def test_resume_extends_generations(reference, tmp_path):
     assert s["generations"] == 6 and s["complete"]
 
 
+def test_resume_refuses_another_scene(reference, tmp_path, monkeypatch):
+    """A folder begun on other scene facts (here the arm's motor gain) does not continue: one clear
+    line; a folder that records no digest continues with a note."""
+    from nsmbs_jax.scenes import facts_digest, robots
+    cfg = json.load(open(os.path.join(reference, "config.json")))
+    assert cfg["scene_digest"] == facts_digest(cfg["robot"], cfg["object"], RunConfig.from_stored(cfg).scene_options())
+    d = str(tmp_path / "run")
+    shutil.copytree(reference, d)
+    spec = robots.ROBOTS[cfg["robot"]]
+    monkeypatch.setitem(robots.ROBOTS, cfg["robot"], dataclasses.replace(spec, arm_gain=None))
+    with pytest.raises(InputError, match="began on another .* scene"):
+        run(None, d, resume=True, generations=6, progress=False)
+    monkeypatch.setitem(robots.ROBOTS, cfg["robot"], spec)
+    del cfg["scene_digest"]
+    json.dump(cfg, open(os.path.join(d, "config.json"), "w"))
+    assert run(None, d, resume=True, generations=6, progress=False)["complete"]
+
+
 @pytest.mark.slow
 @pytest.mark.timeout(900)
 def test_mjx_resume_is_exact(tmp_path):

@@ -22,7 +22,7 @@ class RunConfig:
 
     ``iterations`` / ``ls_iterations`` cap the constraint solver and its line search (the scene's
     ``SceneOptions``). The reference is 20/10. On a GPU fewer iterations make a step cheaper; 6/6
-    keeps all 14 fixture grasps and 96 % of the outcomes near them, while 2/4 loses 12
+    keeps 11 of the 14 fixture grasps and 95 % of the outcomes near them, while 2/4 loses 13
     (``benchmarks/solver_fidelity.py``).
 
     ``gripper_slot`` mounts the gripper's fingers in that slot (robots with finger slots, Baxter 1 to
@@ -136,11 +136,11 @@ class RunConfig:
     def from_dict(cls, d: dict) -> "RunConfig":
         d = dict(d)
         known = {f.name for f in dataclasses.fields(cls)}
-        unknown = set(d) - known - {"versions", "environment"}
+        unknown = set(d) - known - {"versions", "environment", "scene_digest"}
         if unknown:
             raise InputError(f"unknown config keys: {', '.join(sorted(unknown))}")
-        d.pop("versions", None)
-        d.pop("environment", None)
+        for k in ("versions", "environment", "scene_digest"):  # what a run folder records beside its config
+            d.pop(k, None)
         s = d.pop("search", {}) or {}
         if not isinstance(s, dict):
             raise InputError(f"search must be a table of SearchConfig fields, got {type(s).__name__}")

@@ -2,7 +2,8 @@
 ``sweep(configs, out)``: several, those of one scene packed into one batch a generation.
 
 Run directory:
-  config.json      the RunConfig plus versions, the backend actually used and the NSMBS_* options
+  config.json      the RunConfig plus versions, the backend actually used, the NSMBS_* options and the
+                   scene digest a resume checks (scenes.facts_digest)
   metrics.jsonl    one line per seed per generation (cumulative values)
   summary.json     per seed and aggregated metrics
   repertoire.npz   every successful evaluation (append-only chunks, see runs.repertoire)
@@ -24,7 +25,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..jsonfile import write_json
-from ..scenes import get_robot
+from ..scenes import facts_digest, get_robot
 from . import checkpoint, repertoire
 from ..search.hyper import Hyper
 from .config import RunConfig
@@ -232,6 +233,7 @@ class _RunFolder:
             meta["backend"] = self.backend
             meta["versions"] = _versions()
             meta["environment"] = environment()
+            meta["scene_digest"] = facts_digest(c.robot, c.object, c.scene_options())
             write_json(os.path.join(self.dir, "config.json"), meta)
             why = get_robot(c.robot).cannot_grasp.get(c.object)
             if why:
@@ -318,6 +320,7 @@ def _open(config, out_dir, resume, overwrite, generations):
     _prepare_dir(out_dir, resume, overwrite)
     if resume:
         config = stored_config(out_dir)
+        _check_scene(out_dir, config)
         restore_environment(out_dir)
         if generations is not None:
             import dataclasses
@@ -325,6 +328,20 @@ def _open(config, out_dir, resume, overwrite, generations):
                 raise InputError(f"generations must be >= 0, got {generations}")
             config = dataclasses.replace(config, generations=generations)
     return config
+
+
+def _check_scene(out_dir, config):
+    """A run continues only on the scene it began on: its folder's ``scene_digest`` (the specs' facts,
+    :func:`~nsmbs_jax.scenes.facts_digest`) must be this package's for its robot, object and options."""
+    with open(os.path.join(out_dir, "config.json")) as fh:
+        stored = json.load(fh).get("scene_digest")
+    now = facts_digest(config.robot, config.object, config.scene_options())
+    if stored is None:
+        print(f"nsmbs: note: {out_dir} records no scene digest; whether its scene is this version's "
+              f"cannot be checked", file=sys.stderr)
+    elif stored != now:
+        raise InputError(f"{out_dir} began on another {config.robot} + {config.object} scene (scene digest {stored}, "
+                         f"this version's {now}): its generations cannot continue here; start a new run folder")
 
 
 def _pack_key(config: RunConfig, backend: str):

@@ -79,6 +79,11 @@ class RobotSpec:
       arm_joints: controlled joints, in genome order.
       start_pose: arm joint values at t = 0 (rad).
       speed_limits: cap on the commanded joint speed (rad/s), per arm joint.
+      arm_gain: how the arm's command closes on its target (1/s), as the reference's position motors
+        do: at ``arm_gain`` times the remaining distance a second, up to ``speed_limits``
+        (:func:`~nsmbs_jax.policy.motor_approach`). Every robot of the reference drives its arm with
+        Bullet's position motors, so the default is theirs (``BULLET_POSITION_GAIN``); None: the command
+        moves at its cap until it is there.
       arm_kp: position-servo stiffness per arm joint (N m / rad); damping is ``arm_kv``.
       gripper: the gripper's joints and commands.
       link_friction: sliding friction of the robot's links in the reference, by link (key ``"*"``:
@@ -153,6 +158,7 @@ class RobotSpec:
     finger_slots: FingerSlots | None = None
     touch_root: str | None = None
     link_friction: dict = field(default_factory=dict)
+    arm_gain: float | None = BULLET_POSITION_GAIN
 
     def friction(self, link: str) -> float:
         """The reference's sliding friction of ``link`` (:attr:`link_friction`)."""
@@ -304,8 +310,8 @@ ROBOTS: dict[str, RobotSpec] = {
         reference_yaw=-math.pi / 2,  # the reference's Pepper faces its world's +y
         # an empirical finding, not a proof: a fixture found later makes test_evaluate fail until this goes
         cannot_grasp={
-            "sphere": "no grasp in 40,400 evaluations (NSMBS, 4 seeds x 200 generations), nor in about 84,000 "
-                      "with the joints capped lower (NSMBS, shaped-fitness climbs, scripted approaches by 6-D IK); "
+            "sphere": "no grasp in 40,400 evaluations (NSMBS, 4 seeds x 200 generations), nor in as many "
+                      "with the arm's command at its caps, nor in about 84,000 with the joints capped lower (NSMBS, shaped-fitness climbs, scripted approaches by 6-D IK); "
                       "the closed fingertips reach about 2 cm below the palm, less than the ball's 2.75 cm radius, "
                       "and push the rolling ball out",
         },
