@@ -259,7 +259,7 @@ def add_commands(sub):
                    help=f"generations between checkpoints (default {run_d['checkpoint_every']})")
     s.add_argument("--solver", nargs=2, type=int, metavar=("ITER", "LS"),
                    help="constraint solver / line-search iteration caps (default 20 10; 6 6 is faster on a GPU and keeps "
-                        "11 of the 14 fixture grasps and 95 %% of their neighbours' outcomes: benchmarks/RESULTS.md)")
+                        "11 of the 14 fixture grasps and 93 %% of their neighbours' outcomes: benchmarks/RESULTS.md)")
     s.add_argument("--gripper-slot", type=int, dest="gripper_slot", metavar="SLOT",
                    help=GRIPPER_SLOT_HELP)
     s.add_argument("--hand-friction", type=float, dest="hand_friction", metavar="MU",

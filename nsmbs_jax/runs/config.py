@@ -22,7 +22,7 @@ class RunConfig:
 
     ``iterations`` / ``ls_iterations`` cap the constraint solver and its line search (the scene's
     ``SceneOptions``). The reference is 20/10. On a GPU fewer iterations make a step cheaper; 6/6
-    keeps 11 of the 14 fixture grasps and 95 % of the outcomes near them, while 2/4 loses 13
+    keeps 11 of the 14 fixture grasps and 93 % of the outcomes near them, while 2/4 loses 13
     (``benchmarks/solver_fidelity.py``).
 
     ``gripper_slot`` mounts the gripper's fingers in that slot (robots with finger slots, Baxter 1 to
