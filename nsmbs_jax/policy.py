@@ -127,15 +127,6 @@ def quadratic_spline_targets(theta_wp, start_norm, basis):
     return jnp.clip(jnp.asarray(basis, knots.dtype) @ knots, -1.0, 1.0)
 
 
-def rate_limit(q_target, q0, max_step):
-    """Commanded targets that follow ``q_target`` [N, n] from ``q0`` moving at most ``max_step`` per step."""
-    def body(q, tgt):
-        q = q + jnp.clip(tgt - q, -max_step, max_step)
-        return q, q
-    _, out = jax.lax.scan(body, q0, q_target)
-    return out
-
-
 def motor_approach(target, q0, dt, gain=None, vmax=None):
     """A position motor's path to ``target`` [N, m] from ``q0``: each step it moves ``gain * dt`` of the
     remaining distance (all of it without a gain), at most ``vmax * dt`` (no cap without one)."""
@@ -160,10 +151,7 @@ def controls(theta, p: PolicyParams):
     else:
         norm = quadratic_spline_targets(wp, start_norm, p.spline_basis)
     q_star = denormalize(norm, lower, upper)
-    if p.arm_gain is None:
-        q_cmd = rate_limit(q_star, start, jnp.asarray(p.vmax) * p.dt)  # [T, n]
-    else:
-        q_cmd = motor_approach(q_star, start, p.dt, p.arm_gain, np.asarray(p.vmax))
+    q_cmd = motor_approach(q_star, start, p.dt, p.arm_gain, np.asarray(p.vmax))  # [T, n]
     q_cmd = jnp.concatenate([start[None], q_cmd[:-1]], axis=0)  # ctrl at step k aims at the target of step k
     q_cmd = jnp.concatenate([q_cmd, jnp.repeat(q_cmd[-1:], p.n_hold, axis=0)], axis=0)
     if p.lead is not None:  # the servo's damping then acts on the error's rate, not on the joint's speed
