@@ -27,6 +27,9 @@ is drawn, never collided).
     python benchmarks/reference_side_by_side.py genomes --robot pepper --from-run RUN --style in-out --n 100 -o io.npy
     PYBULLET_PYTHON benchmarks/reference_side_by_side.py reference --grab GRAB --robot pepper --object mug -g io.npy --interpolation cubic -o ref_io.json
     python benchmarks/reference_side_by_side.py ours --robot pepper --object mug -g io.npy --run RUN -o ours_io.json
+    # grasp states: ours at the motion's last step, set in the reference's scene and held there for 1 s
+    python benchmarks/reference_side_by_side.py states --robot pepper --object mug -g io.npy --run RUN -o st_io.json
+    PYBULLET_PYTHON benchmarks/reference_side_by_side.py hold --grab GRAB --robot pepper --object mug --states st_io.json -o hold_io.json
     # arm tracking: the reference's joints and endpoint at every control step, then ours against them
     PYBULLET_PYTHON benchmarks/reference_side_by_side.py track --grab GRAB -g g.npy --index 0 3 -o track.json
     python benchmarks/reference_side_by_side.py track-compare track.json -g g.npy
@@ -306,6 +309,111 @@ def cmd_ours(a):
     _write(a.output, who, a.object, rows, time.time() - t0, a.robot)
 
 
+def cmd_states(a):
+    """Our state at the motion's last step (before the hold) of each genome: every hinge joint by name, the
+    object's and the hand root's poses, and the hand-object contacts' normal forces."""
+    import mujoco
+    from nsmbs_jax.evaluate import make_evaluator
+    from nsmbs_jax.runs.folder import run_config, scene_options
+    from nsmbs_jax.scenes import SceneOptions
+    opts, interp = SceneOptions(), a.interpolation
+    if a.run:
+        cfg = run_config(a.run)
+        opts, interp = scene_options(cfg), cfg.get("interpolation", "cubic")
+    ev = make_evaluator(a.robot, a.object, "native", threads=1, interpolation=interp, options=opts)
+    sc, m = ev.scene, ev.scene.model
+    genomes = np.load(a.genomes)
+    out = ev(genomes)
+    hinges = [m.joint(j).name for j in range(m.njnt) if m.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE]
+    obj, hand = set(_subtree(m, sc.object_body)), set(_subtree(m, sc.hand_root_body))
+    rows, f6 = [], np.zeros(6)
+    for k, g in enumerate(genomes):
+        ctrl = np.asarray(ev.controls(g[None])[0][0])
+        d = mujoco.MjData(m)
+        sc.reset(d)
+        for t in range(sc.n_steps):
+            d.ctrl[:] = ctrl[t]
+            mujoco.mj_step(m, d)
+        normal = 0.0
+        for i in range(d.ncon):
+            b1, b2 = m.geom_bodyid[d.contact[i].geom1], m.geom_bodyid[d.contact[i].geom2]
+            if (b1 in obj and b2 in hand) or (b2 in obj and b1 in hand):
+                mujoco.mj_contactForce(m, d, i, f6)
+                normal += float(f6[0])
+        rows.append(dict(success=bool(np.asarray(out.success)[k]), style=STYLES[int(np.asarray(out.style)[k])],
+                         q={n: float(d.qpos[m.jnt_qposadr[m.joint(n).id]]) for n in hinges},
+                         object=[d.xpos[sc.object_body].tolist(), d.xquat[sc.object_body].tolist()],
+                         hand=[d.xpos[sc.hand_root_body].tolist(), d.xquat[sc.hand_root_body].tolist()],
+                         hand_object_normal_n=normal))
+    d = mujoco.MjData(m)
+    sc.reset(d)
+    mujoco.mj_forward(m, d)
+    with open(a.output, "w") as fh:
+        json.dump(dict(robot=a.robot, object=a.object, hand_link=m.body(sc.hand_root_body).name,
+                       object_rest=[d.xpos[sc.object_body].tolist(), d.xquat[sc.object_body].tolist()],
+                       base_pos=list(sc.robot.base_pos), reference_yaw=sc.robot.reference_yaw, rows=rows), fh)
+    print(f"wrote {a.output}: {len(rows)} states, {sum(r['success'] for r in rows)} of them our grasps")
+
+
+def cmd_hold(a):
+    """Each of our states (``states``) set in the reference's scene: their arm and finger joints to ours, their
+    object where ours lies against the hand root (the hand root in the same place in both: the two arms'
+    kinematics are the same, and the object keeps its rest offset between the two object frames), then
+    the reference's 1 s hold (arm held, gripper closed) and its success test."""
+    st = json.load(open(a.states))
+    if (st["robot"], st["object"]) != (a.robot, a.object):
+        raise SystemExit(f"{a.states} holds {st['robot']} + {st['object']} states, not {a.robot} + {a.object}")
+    _mesh_stand_ins(a.grab, a.mesh_stand_in)
+    env, _ = _reference_env(a.grab, {"gamepad": "dualshock"}.get(a.object, a.object), a.robot)
+    p, steps = env.p, EPISODE[a.robot][1]
+    env.reset(load="state")
+    rest_theirs = p.getBasePositionAndOrientation(env.obj_id)
+    c, s_ = np.cos(st["reference_yaw"]), np.sin(st["reference_yaw"])
+    turn = np.array([[c, s_, 0], [-s_, c, 0], [0, 0, 1]])  # our world's axes in theirs
+    turn_q = p.getQuaternionFromEuler((0, 0, -st["reference_yaw"]))
+    if a.robot == "baxter":
+        root = np.array([0.0, -0.8, -0.07483])
+    else:
+        com, orn = p.getBasePositionAndOrientation(env.robot_id)
+        local = p.getDynamicsInfo(env.robot_id, -1)[3]
+        root = np.array(p.multiplyTransforms(com, orn, *p.invertTransform(local, (0, 0, 0, 1)))[0])
+
+    def theirs(pose):  # a pose of our world (position, w-x-y-z quaternion) in theirs
+        pos, (w, x, y, z) = pose
+        return (turn @ (np.asarray(pos) - np.array(st["base_pos"])) + root).tolist(), \
+            p.multiplyTransforms((0, 0, 0), turn_q, (0, 0, 0), (x, y, z, w))[1]
+
+    joints = {p.getJointInfo(env.robot_id, i)[1].decode(): i for i in range(p.getNumJoints(env.robot_id))}
+    hand = next(i for i in range(p.getNumJoints(env.robot_id)) if _link(env, i) == st["hand_link"])
+    offset = p.multiplyTransforms(*p.invertTransform(*theirs(st["object_rest"])), *rest_theirs)
+    rows = []
+    for r in st["rows"]:
+        env.reset(load="state")
+        for n, v in r["q"].items():
+            if n in joints:
+                p.resetJointState(env.robot_id, joints[n], v)
+        hand_ours = theirs(r["hand"])
+        in_hand = p.multiplyTransforms(*p.invertTransform(*hand_ours), *theirs(r["object"]))
+        hand_theirs = p.getLinkState(env.robot_id, hand)[4:6]
+        pose = p.multiplyTransforms(*p.multiplyTransforms(*hand_theirs, *in_hand), *offset)
+        p.resetBasePositionAndOrientation(env.obj_id, *pose)
+        p.resetBaseVelocity(env.obj_id, (0, 0, 0), (0, 0, 0))
+        p.performCollisionDetection()
+        deepest = min([q[8] for q in p.getClosestPoints(env.robot_id, env.obj_id, 0.0)], default=0.0)
+        z0 = pose[0][2]
+        hold = np.hstack((env.get_joint_state(position=True, normalized=True), -1))
+        r_ = False
+        for _ in range(int(240 / steps)):
+            _, r_, _, _ = env.step(hold)
+        rows.append(dict(ours=r["success"], style=r["style"], held=bool(r_), penetration_mm=1000 * deepest,
+                         drop_mm=1000 * (z0 - p.getBasePositionAndOrientation(env.obj_id)[0][2])))
+    with open(a.output, "w") as fh:
+        json.dump(dict(robot=a.robot, object=a.object, rows=rows), fh)
+    ours = [r for r in rows if r["ours"]]
+    print(f"wrote {a.output}: of our {len(ours)} grasps, {sum(r['held'] for r in ours)} hold in the reference's 1 s "
+          f"(median deepest penetration when set {np.median([r['penetration_mm'] for r in ours]) if ours else 0:.1f} mm)")
+
+
 def _write(path, who, obj, rows, seconds, robot):
     summary = {k: float(np.mean([r[k] for r in rows])) for k in ("touched", "grasped", "self_collision")}
     with open(path, "w") as fh:
@@ -516,6 +624,22 @@ def main():
     s.add_argument("--interpolation", **interp)
     s.add_argument("--run", metavar="RUN_DIR", help="the scene options and interpolation of this run (its grasps: genomes --from-run)")
     s.set_defaults(func=cmd_ours)
+    s = sub.add_parser("states")
+    s.add_argument("--robot", **robot)
+    s.add_argument("--object", required=True, choices=["cube", "sphere", "mug", "pin", "gamepad"])
+    s.add_argument("-g", "--genomes", required=True)
+    s.add_argument("-o", "--output", required=True)
+    s.add_argument("--interpolation", **interp)
+    s.add_argument("--run", metavar="RUN_DIR", help="the scene options and interpolation of this run")
+    s.set_defaults(func=cmd_states)
+    s = sub.add_parser("hold")
+    s.add_argument("--grab", required=True)
+    s.add_argument("--robot", **robot)
+    s.add_argument("--object", required=True, choices=["cube", "sphere", "mug", "pin", "gamepad"])
+    s.add_argument("--states", required=True, help="the output of `states`")
+    s.add_argument("--mesh-stand-in", help="a mesh file put where a visual mesh of theirs is missing")
+    s.add_argument("-o", "--output", required=True)
+    s.set_defaults(func=cmd_hold)
     s = sub.add_parser("track")
     s.add_argument("--grab", required=True)
     s.add_argument("--robot", **robot)
