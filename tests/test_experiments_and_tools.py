@@ -395,3 +395,42 @@ def test_styles_friction_replays_a_mug_grasp_that_a_slippery_hand_drops(tmp_path
     r = subprocess.run([sys.executable, os.path.join(ROOT, "experiments", "styles_friction.py"), str(d), "--per-style", "0"],
                        capture_output=True, text=True)
     assert r.returncode == 2 and r.stderr.count("\n") == 1 and "--per-style must be positive" in r.stderr
+
+
+def test_collision_hulls_finds_our_own_primitives_in_a_mesh_of_them(tmp_path):
+    """A reference URDF whose l_wrist mesh is our palm's boxes (one .obj group each, as V-HACD writes
+    its parts) and whose LForeArm mesh is an .stl of a box inside our capsule: the palm overlaps ours
+    all but completely, the forearm by the box's share of the capsule, and the volumes are the boxes'."""
+    import mujoco
+    sys.path.insert(0, os.path.join(ROOT, "benchmarks"))
+    from collision_hulls import compare
+    from nsmbs_jax.scenes import build_scene
+    m = build_scene("pepper", "cube").model
+    body = m.body("l_wrist").id
+    corners = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float)
+    lines, volume = [], 0.0
+    for k, g in enumerate(np.flatnonzero(m.geom_bodyid == body)):
+        assert m.geom_type[g] == mujoco.mjtGeom.mjGEOM_BOX and np.allclose(m.geom_quat[g], [1, 0, 0, 0])
+        lines.append(f"o part_{k}")
+        lines += [f"v {x:.6f} {y:.6f} {z:.6f}" for x, y, z in m.geom_pos[g] + corners * m.geom_size[g]]
+        volume += 8 * np.prod(m.geom_size[g]) * 1e6
+    (tmp_path / "palm.obj").write_text("\n".join(lines) + "\n")
+    fore = np.flatnonzero(m.geom_bodyid == m.body("LForeArm").id)[0]
+    r, h = m.geom_size[fore][:2]
+    R = np.zeros(9)
+    mujoco.mju_quat2Mat(R, m.geom_quat[fore])
+    half = np.array([r / np.sqrt(2), r / np.sqrt(2), h])  # a box inside the capsule, in its frame
+    tri = np.array([m.geom_pos[fore] + R.reshape(3, 3) @ (c * half) for c in corners])
+    rec = np.zeros(12, dtype=[("n", "<3f4"), ("v", "<9f4"), ("a", "<u2")])
+    rec["v"][:, :] = np.resize(tri, (36, 3)).reshape(12, 9)  # the hull of these points is the box
+    (tmp_path / "fore.stl").write_bytes(b"\0" * 80 + np.uint32(12).tobytes() + rec.tobytes())
+    (tmp_path / "ref.urdf").write_text(
+        '<robot name="r"><link name="l_wrist"><collision><geometry><mesh filename="palm.obj"/></geometry>'
+        '</collision></link><link name="LForeArm"><collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry>'
+        '<mesh filename="fore.stl" scale="1 1 1"/></geometry></collision></link></robot>')
+    rows = {r["link"]: r for r in compare("pepper", str(tmp_path / "ref.urdf"), n=60_000)}
+    palm, arm = rows["l_wrist"], rows["LForeArm"]
+    assert palm["parts"] == len(lines) // 9 and palm["iou"] > 0.97 and palm["covered"] > 0.98
+    assert palm["theirs_cm3"] == pytest.approx(volume, rel=0.05)
+    capsule = (np.pi * r * r * 2 * h + 4 / 3 * np.pi * r ** 3) * 1e6
+    assert arm["covered"] > 0.98 and arm["iou"] == pytest.approx(8 * np.prod(half) * 1e6 / capsule, abs=0.05)

@@ -25,7 +25,7 @@ SPEC_START = {"baxter": [-0.08, -1.0, -1.19, 1.94, 0.67, 1.03, -0.50], "kuka_iiw
 PAIR_BUDGET = {
     "baxter": {"cube": 185, "sphere": 185, "mug": 365, "pin": 212, "gamepad": 230},
     "kuka_iiwa14": {"cube": 34, "sphere": 34, "mug": 214, "pin": 61, "gamepad": 79},
-    "pepper": {"cube": 44, "sphere": 44, "mug": 384, "pin": 95, "gamepad": 129},
+    "pepper": {"cube": 65, "sphere": 65, "mug": 465, "pin": 125, "gamepad": 165},
 }
 PRIMITIVES = {mujoco.mjtGeom.mjGEOM_BOX, mujoco.mjtGeom.mjGEOM_SPHERE, mujoco.mjtGeom.mjGEOM_CAPSULE,
               mujoco.mjtGeom.mjGEOM_CYLINDER, mujoco.mjtGeom.mjGEOM_PLANE, mujoco.mjtGeom.mjGEOM_ELLIPSOID}

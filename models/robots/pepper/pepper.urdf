@@ -6,7 +6,9 @@ Kinematics, limits, masses and inertias of base, legs, torso and left arm: qibul
 standing pose and written here as fixed joints; finger joints (LFinger11..LThumb2, 0 .. 0.872665 rad)
 are driven together by one hand command as in qibullet's LHand mimic. Finger masses are raised to 5 g
 (the published 2 g with 1e-9 inertia is not simulable at a 5 ms step). Collision shapes are primitives;
-cylinders become capsules of the same overall length in the project's URDF->MJCF converter.
+cylinders become capsules of the same overall length in the project's URDF->MJCF converter. The
+palm's four boxes, the phalanges' and the forearm's capsules are fitted by volume overlap to the convex
+hulls that Bullet makes of qibullet's meshes (benchmarks/collision_hulls.py gives the overlap).
 -->
 <robot name="pepper">
   <link name="base_link">
@@ -87,8 +89,8 @@ cylinders become capsules of the same overall length in the project's URDF->MJCF
   </joint>
   <link name="LForeArm">
     <inertial><origin xyz="0.0593 0.00271 -0.01014" rpy="0 0 0"/><mass value="0.16579"/><inertia ixx="0.00156513" ixy="1.47517e-05" ixz="-6.05746e-05" iyy="0.00173219" iyz="-1.7619e-07" izz="0.000273081"/></inertial>
-    <collision><origin xyz="0.08 0 -0.005" rpy="-0 1.5708 0"/><geometry><cylinder radius="0.035" length="0.15"/></geometry></collision>
-    <visual><origin xyz="0.08 0 -0.005" rpy="-0 1.5708 0"/><geometry><cylinder radius="0.035" length="0.15"/></geometry></visual>
+    <collision><origin xyz="0.0542 0.0005 0.0001" rpy="0 1.5708 0"/><geometry><cylinder radius="0.0340" length="0.1521"/></geometry></collision>
+    <visual><origin xyz="0.0542 0.0005 0.0001" rpy="0 1.5708 0"/><geometry><cylinder radius="0.0340" length="0.1521"/></geometry></visual>
   </link>
   <joint name="LElbowRoll" type="revolute">
     <parent link="LElbow"/><child link="LForeArm"/>
@@ -98,8 +100,14 @@ cylinders become capsules of the same overall length in the project's URDF->MJCF
   </joint>
   <link name="l_wrist">
     <inertial><origin xyz="0.03536 -0.00072 -0.00207" rpy="0 0 0"/><mass value="0.27555"/><inertia ixx="0.000151643" ixy="1.06629e-05" ixz="2.89509e-06" iyy="0.000431099" iyz="-3.13715e-06" izz="0.000456172"/></inertial>
-    <collision><origin xyz="0.045 0 0" rpy="0 0 0"/><geometry><box size="0.065 0.06 0.032"/></geometry></collision>
-    <visual><origin xyz="0.045 0 0" rpy="0 0 0"/><geometry><box size="0.065 0.06 0.032"/></geometry></visual>
+    <collision><origin xyz="0.0168 -0.0025 -0.0177" rpy="0 0 0"/><geometry><box size="0.0807 0.0623 0.0236"/></geometry></collision>
+    <collision><origin xyz="0.0232 -0.0012 0.0116" rpy="0 0 0"/><geometry><box size="0.0934 0.0697 0.0350"/></geometry></collision>
+    <collision><origin xyz="0.0816 -0.0051 0.0167" rpy="0 0 0"/><geometry><box size="0.0234 0.0633 0.0186"/></geometry></collision>
+    <collision><origin xyz="0.0753 0.0041 0.0042" rpy="0 0 0"/><geometry><box size="0.0106 0.0706 0.0064"/></geometry></collision>
+    <visual><origin xyz="0.0168 -0.0025 -0.0177" rpy="0 0 0"/><geometry><box size="0.0807 0.0623 0.0236"/></geometry></visual>
+    <visual><origin xyz="0.0232 -0.0012 0.0116" rpy="0 0 0"/><geometry><box size="0.0934 0.0697 0.0350"/></geometry></visual>
+    <visual><origin xyz="0.0816 -0.0051 0.0167" rpy="0 0 0"/><geometry><box size="0.0234 0.0633 0.0186"/></geometry></visual>
+    <visual><origin xyz="0.0753 0.0041 0.0042" rpy="0 0 0"/><geometry><box size="0.0106 0.0706 0.0064"/></geometry></visual>
   </link>
   <joint name="LWristYaw" type="revolute">
     <parent link="LForeArm"/><child link="l_wrist"/>
@@ -115,8 +123,8 @@ cylinders become capsules of the same overall length in the project's URDF->MJCF
   </joint>
   <link name="LFinger11_link">
     <inertial><origin xyz="0.008 0 0" rpy="0 0 0"/><mass value="0.005"/><inertia ixx="4e-07" ixy="0" ixz="0" iyy="4e-07" iyz="0" izz="1e-07"/></inertial>
-    <collision><origin xyz="0.007 0 0" rpy="-0 1.5708 0"/><geometry><cylinder radius="0.0065" length="0.027"/></geometry></collision>
-    <visual><origin xyz="0.007 0 0" rpy="-0 1.5708 0"/><geometry><cylinder radius="0.0065" length="0.027"/></geometry></visual>
+    <collision><origin xyz="0.0077 0.0015 -0.0002" rpy="0 1.5708 0"/><geometry><cylinder radius="0.0072" length="0.0235"/></geometry></collision>
+    <visual><origin xyz="0.0077 0.0015 -0.0002" rpy="0 1.5708 0"/><geometry><cylinder radius="0.0072" length="0.0235"/></geometry></visual>
   </link>
   <joint name="LFinger11" type="revolute">
     <parent link="l_fingers"/><child link="LFinger11_link"/>
@@ -126,8 +134,8 @@ cylinders become capsules of the same overall length in the project's URDF->MJCF
   </joint>
   <link name="LFinger12_link">
     <inertial><origin xyz="0.008 0 0" rpy="0 0 0"/><mass value="0.005"/><inertia ixx="4e-07" ixy="0" ixz="0" iyy="4e-07" iyz="0" izz="1e-07"/></inertial>
-    <collision><origin xyz="0.007 0 0" rpy="-0 1.5708 0"/><geometry><cylinder radius="0.0065" length="0.027"/></geometry></collision>
-    <visual><origin xyz="0.007 0 0" rpy="-0 1.5708 0"/><geometry><cylinder radius="0.0065" length="0.027"/></geometry></visual>
+    <collision><origin xyz="0.0077 0.0015 -0.0002" rpy="0 1.5708 0"/><geometry><cylinder radius="0.0072" length="0.0235"/></geometry></collision>
+    <visual><origin xyz="0.0077 0.0015 -0.0002" rpy="0 1.5708 0"/><geometry><cylinder radius="0.0072" length="0.0235"/></geometry></visual>
   </link>
   <joint name="LFinger12" type="revolute">
     <parent link="LFinger11_link"/><child link="LFinger12_link"/>
@@ -137,8 +145,8 @@ cylinders become capsules of the same overall length in the project's URDF->MJCF
   </joint>
   <link name="LFinger13_link">
     <inertial><origin xyz="0.008 0 0" rpy="0 0 0"/><mass value="0.005"/><inertia ixx="4e-07" ixy="0" ixz="0" iyy="4e-07" iyz="0" izz="1e-07"/></inertial>
-    <collision><origin xyz="0.007 0 0" rpy="-0 1.5708 0"/><geometry><cylinder radius="0.0065" length="0.027"/></geometry></collision>
-    <visual><origin xyz="0.007 0 0" rpy="-0 1.5708 0"/><geometry><cylinder radius="0.0065" length="0.027"/></geometry></visual>
+    <collision><origin xyz="0.0062 0.0009 -0.0001" rpy="0 1.5708 0"/><geometry><cylinder radius="0.0068" length="0.0214"/></geometry></collision>
+    <visual><origin xyz="0.0062 0.0009 -0.0001" rpy="0 1.5708 0"/><geometry><cylinder radius="0.0068" length="0.0214"/></geometry></visual>
   </link>
   <joint name="LFinger13" type="revolute">
     <parent link="LFinger12_link"/><child link="LFinger13_link"/>
@@ -148,8 +156,8 @@ cylinders become capsules of the same overall length in the project's URDF->MJCF
   </joint>
   <link name="LFinger21_link">
     <inertial><origin xyz="0.008 0 0" rpy="0 0 0"/><mass value="0.005"/><inertia ixx="4e-07" ixy="0" ixz="0" iyy="4e-07" iyz="0" izz="1e-07"/></inertial>
-    <collision><origin xyz="0.007 0 0" rpy="-0 1.5708 0"/><geometry><cylinder radius="0.0065" length="0.027"/></geometry></collision>
-    <visual><origin xyz="0.007 0 0" rpy="-0 1.5708 0"/><geometry><cylinder radius="0.0065" length="0.027"/></geometry></visual>
+    <collision><origin xyz="0.0077 0.0015 -0.0002" rpy="0 1.5708 0"/><geometry><cylinder radius="0.0072" length="0.0235"/></geometry></collision>
+    <visual><origin xyz="0.0077 0.0015 -0.0002" rpy="0 1.5708 0"/><geometry><cylinder radius="0.0072" length="0.0235"/></geometry></visual>
   </link>
   <joint name="LFinger21" type="revolute">
     <parent link="l_fingers"/><child link="LFinger21_link"/>
@@ -159,8 +167,8 @@ cylinders become capsules of the same overall length in the project's URDF->MJCF
   </joint>
   <link name="LFinger22_link">
     <inertial><origin xyz="0.008 0 0" rpy="0 0 0"/><mass value="0.005"/><inertia ixx="4e-07" ixy="0" ixz="0" iyy="4e-07" iyz="0" izz="1e-07"/></inertial>
-    <collision><origin xyz="0.007 0 0" rpy="-0 1.5708 0"/><geometry><cylinder radius="0.0065" length="0.027"/></geometry></collision>
-    <visual><origin xyz="0.007 0 0" rpy="-0 1.5708 0"/><geometry><cylinder radius="0.0065" length="0.027"/></geometry></visual>
+    <collision><origin xyz="0.0077 0.0015 -0.0002" rpy="0 1.5708 0"/><geometry><cylinder radius="0.0072" length="0.0235"/></geometry></collision>
+    <visual><origin xyz="0.0077 0.0015 -0.0002" rpy="0 1.5708 0"/><geometry><cylinder radius="0.0072" length="0.0235"/></geometry></visual>
   </link>
   <joint name="LFinger22" type="revolute">
     <parent link="LFinger21_link"/><child link="LFinger22_link"/>
@@ -170,8 +178,8 @@ cylinders become capsules of the same overall length in the project's URDF->MJCF
   </joint>
   <link name="LFinger23_link">
     <inertial><origin xyz="0.008 0 0" rpy="0 0 0"/><mass value="0.005"/><inertia ixx="4e-07" ixy="0" ixz="0" iyy="4e-07" iyz="0" izz="1e-07"/></inertial>
-    <collision><origin xyz="0.007 0 0" rpy="-0 1.5708 0"/><geometry><cylinder radius="0.0065" length="0.027"/></geometry></collision>
-    <visual><origin xyz="0.007 0 0" rpy="-0 1.5708 0"/><geometry><cylinder radius="0.0065" length="0.027"/></geometry></visual>
+    <collision><origin xyz="0.0062 0.0009 -0.0001" rpy="0 1.5708 0"/><geometry><cylinder radius="0.0068" length="0.0214"/></geometry></collision>
+    <visual><origin xyz="0.0062 0.0009 -0.0001" rpy="0 1.5708 0"/><geometry><cylinder radius="0.0068" length="0.0214"/></geometry></visual>
   </link>
   <joint name="LFinger23" type="revolute">
     <parent link="LFinger22_link"/><child link="LFinger23_link"/>
@@ -181,8 +189,8 @@ cylinders become capsules of the same overall length in the project's URDF->MJCF
   </joint>
   <link name="LFinger31_link">
     <inertial><origin xyz="0.008 0 0" rpy="0 0 0"/><mass value="0.005"/><inertia ixx="4e-07" ixy="0" ixz="0" iyy="4e-07" iyz="0" izz="1e-07"/></inertial>
-    <collision><origin xyz="0.007 0 0" rpy="-0 1.5708 0"/><geometry><cylinder radius="0.0065" length="0.027"/></geometry></collision>
-    <visual><origin xyz="0.007 0 0" rpy="-0 1.5708 0"/><geometry><cylinder radius="0.0065" length="0.027"/></geometry></visual>
+    <collision><origin xyz="0.0077 0.0015 -0.0002" rpy="0 1.5708 0"/><geometry><cylinder radius="0.0072" length="0.0235"/></geometry></collision>
+    <visual><origin xyz="0.0077 0.0015 -0.0002" rpy="0 1.5708 0"/><geometry><cylinder radius="0.0072" length="0.0235"/></geometry></visual>
   </link>
   <joint name="LFinger31" type="revolute">
     <parent link="l_fingers"/><child link="LFinger31_link"/>
@@ -192,8 +200,8 @@ cylinders become capsules of the same overall length in the project's URDF->MJCF
   </joint>
   <link name="LFinger32_link">
     <inertial><origin xyz="0.008 0 0" rpy="0 0 0"/><mass value="0.005"/><inertia ixx="4e-07" ixy="0" ixz="0" iyy="4e-07" iyz="0" izz="1e-07"/></inertial>
-    <collision><origin xyz="0.007 0 0" rpy="-0 1.5708 0"/><geometry><cylinder radius="0.0065" length="0.027"/></geometry></collision>
-    <visual><origin xyz="0.007 0 0" rpy="-0 1.5708 0"/><geometry><cylinder radius="0.0065" length="0.027"/></geometry></visual>
+    <collision><origin xyz="0.0077 0.0015 -0.0002" rpy="0 1.5708 0"/><geometry><cylinder radius="0.0072" length="0.0235"/></geometry></collision>
+    <visual><origin xyz="0.0077 0.0015 -0.0002" rpy="0 1.5708 0"/><geometry><cylinder radius="0.0072" length="0.0235"/></geometry></visual>
   </link>
   <joint name="LFinger32" type="revolute">
     <parent link="LFinger31_link"/><child link="LFinger32_link"/>
@@ -203,8 +211,8 @@ cylinders become capsules of the same overall length in the project's URDF->MJCF
   </joint>
   <link name="LFinger33_link">
     <inertial><origin xyz="0.008 0 0" rpy="0 0 0"/><mass value="0.005"/><inertia ixx="4e-07" ixy="0" ixz="0" iyy="4e-07" iyz="0" izz="1e-07"/></inertial>
-    <collision><origin xyz="0.007 0 0" rpy="-0 1.5708 0"/><geometry><cylinder radius="0.0065" length="0.027"/></geometry></collision>
-    <visual><origin xyz="0.007 0 0" rpy="-0 1.5708 0"/><geometry><cylinder radius="0.0065" length="0.027"/></geometry></visual>
+    <collision><origin xyz="0.0062 0.0009 -0.0001" rpy="0 1.5708 0"/><geometry><cylinder radius="0.0068" length="0.0214"/></geometry></collision>
+    <visual><origin xyz="0.0062 0.0009 -0.0001" rpy="0 1.5708 0"/><geometry><cylinder radius="0.0068" length="0.0214"/></geometry></visual>
   </link>
   <joint name="LFinger33" type="revolute">
     <parent link="LFinger32_link"/><child link="LFinger33_link"/>
@@ -214,8 +222,8 @@ cylinders become capsules of the same overall length in the project's URDF->MJCF
   </joint>
   <link name="LFinger41_link">
     <inertial><origin xyz="0.008 0 0" rpy="0 0 0"/><mass value="0.005"/><inertia ixx="4e-07" ixy="0" ixz="0" iyy="4e-07" iyz="0" izz="1e-07"/></inertial>
-    <collision><origin xyz="0.007 0 0" rpy="-0 1.5708 0"/><geometry><cylinder radius="0.0065" length="0.027"/></geometry></collision>
-    <visual><origin xyz="0.007 0 0" rpy="-0 1.5708 0"/><geometry><cylinder radius="0.0065" length="0.027"/></geometry></visual>
+    <collision><origin xyz="0.0077 0.0015 -0.0002" rpy="0 1.5708 0"/><geometry><cylinder radius="0.0072" length="0.0235"/></geometry></collision>
+    <visual><origin xyz="0.0077 0.0015 -0.0002" rpy="0 1.5708 0"/><geometry><cylinder radius="0.0072" length="0.0235"/></geometry></visual>
   </link>
   <joint name="LFinger41" type="revolute">
     <parent link="l_fingers"/><child link="LFinger41_link"/>
@@ -225,8 +233,8 @@ cylinders become capsules of the same overall length in the project's URDF->MJCF
   </joint>
   <link name="LFinger42_link">
     <inertial><origin xyz="0.008 0 0" rpy="0 0 0"/><mass value="0.005"/><inertia ixx="4e-07" ixy="0" ixz="0" iyy="4e-07" iyz="0" izz="1e-07"/></inertial>
-    <collision><origin xyz="0.007 0 0" rpy="-0 1.5708 0"/><geometry><cylinder radius="0.0065" length="0.027"/></geometry></collision>
-    <visual><origin xyz="0.007 0 0" rpy="-0 1.5708 0"/><geometry><cylinder radius="0.0065" length="0.027"/></geometry></visual>
+    <collision><origin xyz="0.0077 0.0015 -0.0002" rpy="0 1.5708 0"/><geometry><cylinder radius="0.0072" length="0.0235"/></geometry></collision>
+    <visual><origin xyz="0.0077 0.0015 -0.0002" rpy="0 1.5708 0"/><geometry><cylinder radius="0.0072" length="0.0235"/></geometry></visual>
   </link>
   <joint name="LFinger42" type="revolute">
     <parent link="LFinger41_link"/><child link="LFinger42_link"/>
@@ -236,8 +244,8 @@ cylinders become capsules of the same overall length in the project's URDF->MJCF
   </joint>
   <link name="LFinger43_link">
     <inertial><origin xyz="0.008 0 0" rpy="0 0 0"/><mass value="0.005"/><inertia ixx="4e-07" ixy="0" ixz="0" iyy="4e-07" iyz="0" izz="1e-07"/></inertial>
-    <collision><origin xyz="0.007 0 0" rpy="-0 1.5708 0"/><geometry><cylinder radius="0.0065" length="0.027"/></geometry></collision>
-    <visual><origin xyz="0.007 0 0" rpy="-0 1.5708 0"/><geometry><cylinder radius="0.0065" length="0.027"/></geometry></visual>
+    <collision><origin xyz="0.0062 0.0009 -0.0001" rpy="0 1.5708 0"/><geometry><cylinder radius="0.0068" length="0.0214"/></geometry></collision>
+    <visual><origin xyz="0.0062 0.0009 -0.0001" rpy="0 1.5708 0"/><geometry><cylinder radius="0.0068" length="0.0214"/></geometry></visual>
   </link>
   <joint name="LFinger43" type="revolute">
     <parent link="LFinger42_link"/><child link="LFinger43_link"/>
@@ -247,8 +255,8 @@ cylinders become capsules of the same overall length in the project's URDF->MJCF
   </joint>
   <link name="LThumb1_link">
     <inertial><origin xyz="0.01 0 0" rpy="0 0 0"/><mass value="0.005"/><inertia ixx="4e-07" ixy="0" ixz="0" iyy="4e-07" iyz="0" izz="1e-07"/></inertial>
-    <collision><origin xyz="0.009 0 0" rpy="-0 1.5708 0"/><geometry><cylinder radius="0.007" length="0.032"/></geometry></collision>
-    <visual><origin xyz="0.009 0 0" rpy="-0 1.5708 0"/><geometry><cylinder radius="0.007" length="0.032"/></geometry></visual>
+    <collision><origin xyz="0.0077 0.0015 -0.0002" rpy="0 1.5708 0"/><geometry><cylinder radius="0.0072" length="0.0235"/></geometry></collision>
+    <visual><origin xyz="0.0077 0.0015 -0.0002" rpy="0 1.5708 0"/><geometry><cylinder radius="0.0072" length="0.0235"/></geometry></visual>
   </link>
   <joint name="LThumb1" type="revolute">
     <parent link="l_fingers"/><child link="LThumb1_link"/>
@@ -258,8 +266,8 @@ cylinders become capsules of the same overall length in the project's URDF->MJCF
   </joint>
   <link name="LThumb2_link">
     <inertial><origin xyz="0.01 0 0" rpy="0 0 0"/><mass value="0.005"/><inertia ixx="4e-07" ixy="0" ixz="0" iyy="4e-07" iyz="0" izz="1e-07"/></inertial>
-    <collision><origin xyz="0.009 0 0" rpy="-0 1.5708 0"/><geometry><cylinder radius="0.0065" length="0.031"/></geometry></collision>
-    <visual><origin xyz="0.009 0 0" rpy="-0 1.5708 0"/><geometry><cylinder radius="0.0065" length="0.031"/></geometry></visual>
+    <collision><origin xyz="0.0062 0.0009 -0.0001" rpy="0 1.5708 0"/><geometry><cylinder radius="0.0068" length="0.0214"/></geometry></collision>
+    <visual><origin xyz="0.0062 0.0009 -0.0001" rpy="0 1.5708 0"/><geometry><cylinder radius="0.0068" length="0.0214"/></geometry></visual>
   </link>
   <joint name="LThumb2" type="revolute">
     <parent link="LThumb1_link"/><child link="LThumb2_link"/>
