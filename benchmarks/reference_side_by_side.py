@@ -384,7 +384,9 @@ def cmd_hold(a):
             p.multiplyTransforms((0, 0, 0), turn_q, (0, 0, 0), (x, y, z, w))[1]
 
     joints = {p.getJointInfo(env.robot_id, i)[1].decode(): i for i in range(p.getNumJoints(env.robot_id))}
-    hand = next(i for i in range(p.getNumJoints(env.robot_id)) if _link(env, i) == st["hand_link"])
+    hand = next((i for i in range(p.getNumJoints(env.robot_id)) if _link(env, i) == st["hand_link"]), None)
+    if hand is None:
+        raise SystemExit(f"the reference's {a.robot} has no link {st['hand_link']} to hold our object against")
     offset = p.multiplyTransforms(*p.invertTransform(*theirs(st["object_rest"])), *rest_theirs)
     rows = []
     for r in st["rows"]:

@@ -434,3 +434,20 @@ def test_collision_hulls_finds_our_own_primitives_in_a_mesh_of_them(tmp_path):
     assert palm["theirs_cm3"] == pytest.approx(volume, rel=0.05)
     capsule = (np.pi * r * r * 2 * h + 4 / 3 * np.pi * r ** 3) * 1e6
     assert arm["covered"] > 0.98 and arm["iou"] == pytest.approx(8 * np.prod(half) * 1e6 / capsule, abs=0.05)
+
+
+def test_reference_states_of_a_known_grasp_and_its_near_miss(tmp_path):
+    """`states` ends Pepper's known cube grasp with the cube in the hand, pressed by it and lifted off
+    its rest, and the near miss (the hand never closes) with no grasp; joints and poses as the run has them."""
+    fx = json.load(open(os.path.join(ROOT, "tests", "fixtures", "grasps.json")))["pepper/cube"]
+    np.save(tmp_path / "g.npy", np.array([fx["good"], fx["near_miss"]]))
+    out = tmp_path / "st.json"
+    subprocess.run([sys.executable, os.path.join(ROOT, "benchmarks", "reference_side_by_side.py"), "states", "--robot",
+                    "pepper", "--object", "cube", "-g", str(tmp_path / "g.npy"), "--interpolation", "cubic", "-o", str(out)],
+                   check=True, cwd=ROOT)
+    st = json.load(open(out))
+    good, miss = st["rows"]
+    assert (good["success"], miss["success"]) == (True, False) and st["hand_link"] == "l_wrist"
+    assert good["hand_object_normal_n"] > 1.0
+    assert good["object"][0][2] > st["object_rest"][0][2] + 0.01
+    assert {"HipRoll", "LWristYaw", "LFinger11", "LThumb2"} <= set(good["q"])
