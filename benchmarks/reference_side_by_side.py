@@ -117,6 +117,17 @@ def _reference_env(grab: str, obj: str, robot: str = "baxter"):
     return BaxterGrasping(obj=obj, fixed_arm=False, steps_to_roll=EPISODE[robot][1]), InterpolateKeyPointsGrip
 
 
+def _reference_root(env, robot):
+    """Where the reference's robot root stands in its world: Baxter's fixed place, else the base link's
+    frame (pybullet's base pose is that of its centre of mass)."""
+    if robot == "baxter":
+        return [0.0, -0.8, -0.07483]
+    p = env.p
+    com, orn = p.getBasePositionAndOrientation(env.robot_id)
+    local = p.getDynamicsInfo(env.robot_id, -1)[3]
+    return list(p.multiplyTransforms(com, orn, *p.invertTransform(local, (0, 0, 0, 1)))[0])
+
+
 def _link(env, i):
     return "base" if i < 0 else env.p.getJointInfo(env.robot_id, i)[12].decode()
 
@@ -371,12 +382,7 @@ def cmd_hold(a):
     c, s_ = np.cos(st["reference_yaw"]), np.sin(st["reference_yaw"])
     turn = np.array([[c, s_, 0], [-s_, c, 0], [0, 0, 1]])  # our world's axes in theirs
     turn_q = p.getQuaternionFromEuler((0, 0, -st["reference_yaw"]))
-    if a.robot == "baxter":
-        root = np.array([0.0, -0.8, -0.07483])
-    else:
-        com, orn = p.getBasePositionAndOrientation(env.robot_id)
-        local = p.getDynamicsInfo(env.robot_id, -1)[3]
-        root = np.array(p.multiplyTransforms(com, orn, *p.invertTransform(local, (0, 0, 0, 1)))[0])
+    root = np.array(_reference_root(env, a.robot))
 
     def theirs(pose):  # a pose of our world (position, w-x-y-z quaternion) in theirs
         pos, (w, x, y, z) = pose
@@ -449,12 +455,7 @@ def cmd_track(a):
                         + list(inf["joint positions"][n:]) + list(inf["object position"]) + [bool(inf["touch"])]
                         + [any(c[8] <= 0 for c in inf["contact robot table"])])  # Bullet lists points up to 2 cm apart
         out[str(k)] = rows
-    if a.robot == "baxter":
-        root = [0.0, -0.8, -0.07483]
-    else:  # the base link's frame: pybullet's base pose is that of its centre of mass
-        com, orn = env.p.getBasePositionAndOrientation(env.robot_id)
-        local = env.p.getDynamicsInfo(env.robot_id, -1)[3]
-        root = list(env.p.multiplyTransforms(com, orn, *env.p.invertTransform(local, (0, 0, 0, 1)))[0])
+    root = _reference_root(env, a.robot)
     with open(a.output, "w") as fh:
         json.dump(dict(robot=a.robot, object=a.object, interpolation=a.interpolation, root=root, episodes=out), fh)
     print(f"wrote {a.output}: {len(out)} episodes")
