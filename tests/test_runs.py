@@ -622,3 +622,27 @@ def test_backend_options_from_the_environment_are_recorded_and_restored(referenc
     run(None, d, resume=True, progress=False)
     assert os.environ["NSMBS_WARP_GRAPH_STEPS"] == "4"
     assert "started with other NSMBS_* options (NSMBS_WARP_BOX_BOX=None now gjk)" in capsys.readouterr().err
+
+
+def test_a_stop_signal_ends_the_sweep_not_only_the_pack_that_runs(tmp_path, monkeypatch):
+    """SIGTERM during the first of two packs (two objects) checkpoints it and starts no other; the next
+    sweep continues both to their ends."""
+    import signal
+
+    from nsmbs_jax import sweep
+    from nsmbs_jax.runs import runner
+    keep, sent = runner._RunFolder.keep, []
+
+    def keep_then_stop(self, *a, **kw):
+        keep(self, *a, **kw)
+        if not sent:
+            sent.append(self.dir)
+            os.kill(os.getpid(), signal.SIGTERM)
+    monkeypatch.setattr(runner._RunFolder, "keep", keep_then_stop)
+    configs = [small(), small(object="cube")]
+    first, second = sweep(configs, str(tmp_path / "s"), progress=False)
+    assert not first["complete"] and 0 < first["generations"] < 4
+    assert second is None
+    assert not os.path.exists(tmp_path / "s" / "kuka_iiwa14-cube-nsmbs" / "metrics.jsonl")
+    monkeypatch.setattr(runner._RunFolder, "keep", keep)
+    assert all(s["complete"] for s in sweep(configs, str(tmp_path / "s"), progress=False))

@@ -12,6 +12,7 @@ Run directory:
 """
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import shutil
@@ -374,7 +375,7 @@ def _run_pack(items, **kw):
         return _pack_loop(items, **kw)
 
 
-def _pack_loop(items, *, progress=True, at_most=None, t_call=None, deadline=None):
+def _pack_loop(items, *, progress=True, at_most=None, t_call=None, deadline=None, stop=None):
     from ..evaluate import default_backend, make_evaluator
     from ..search import make_search
     from ..search.pack import Pack
@@ -425,7 +426,7 @@ def _pack_loop(items, *, progress=True, at_most=None, t_call=None, deadline=None
         idx, n = p
         return idx, n, time.time(), pack.steps(idx, [folders[i].states for i in idx], n)
 
-    with _Stop() as stop:
+    with contextlib.nullcontext(stop) if stop is not None else _Stop() as stop:
         pending = dispatch(plan(stop))
         while pending is not None:
             idx, n, tc, res = pending
@@ -593,13 +594,14 @@ def sweep(configs, out_dir: str, *, overwrite: bool = False, progress: bool = Tr
         key = _pack_key(c, c.backend or default_backend()) if pack else j
         groups.setdefault(key, []).append(j)
     summaries = [None] * len(items)
-    for members in groups.values():
-        if deadline is not None and time.time() >= deadline:
-            break  # a pack not started before the deadline has no summary (None)
-        for j, s in zip(members, _run_pack([items[j] for j in members], progress=progress, t_call=t_call,
-                                           deadline=deadline, at_most=at_most)):
-            summaries[j] = s
-        t_call = time.time()
+    with _Stop() as stop:  # a stop signal ends the pack that runs and starts no other
+        for members in groups.values():
+            if stop.flag or (deadline is not None and time.time() >= deadline):
+                break  # a pack not started before the deadline or a stop signal has no summary (None)
+            for j, s in zip(members, _run_pack([items[j] for j in members], progress=progress, t_call=t_call,
+                                               deadline=deadline, at_most=at_most, stop=stop)):
+                summaries[j] = s
+            t_call = time.time()
     return summaries
 
 
