@@ -40,3 +40,17 @@ def test_a_changed_fact_changes_it(monkeypatch, change):
 
 def test_options_change_it():
     assert facts_digest("pepper", "mug", SceneOptions()) != facts_digest("pepper", "mug", SceneOptions(hand_friction=0.5))
+
+
+def test_a_changed_model_file_changes_it(monkeypatch, tmp_path):
+    """A collision shape edited in the robot's URDF is another scene, though no spec field moved."""
+    before = facts_digest("pepper", "mug", SceneOptions())
+    text = open(ROBOTS["pepper"].urdf_path).read()
+    assert '<box size="0.42 0.46 0.26"/>' in text
+    edited = tmp_path / "robots" / "pepper" / "pepper.urdf"
+    edited.parent.mkdir(parents=True)
+    edited.write_text(text.replace('<box size="0.42 0.46 0.26"/>', '<box size="0.42 0.46 0.27"/>', 1))
+    monkeypatch.setattr(robots, "MODELS_DIR", str(tmp_path))
+    assert facts_digest("pepper", "mug", SceneOptions()) != before
+    edited.write_text(text)
+    assert facts_digest("pepper", "mug", SceneOptions()) == before

@@ -22,10 +22,15 @@ def _canonical(x):
 
 def facts_digest(robot: str, obj: str, options) -> str:
     """16 hex digits of SHA-256 over the robot's :class:`~nsmbs_jax.scenes.robots.RobotSpec`, the
-    object's :class:`~nsmbs_jax.scenes.objects.ObjectSpec` and the :class:`SceneOptions`: every fact of
-    a scene that lives in the specs (joint caps, motor gains, gripper, frictions, placement, sizes).
+    object's :class:`~nsmbs_jax.scenes.objects.ObjectSpec`, the :class:`SceneOptions` and the bytes of
+    the robot's URDF: every fact of a scene that lives in the specs (joint caps, motor gains, gripper,
+    frictions, placement, sizes) or in its model file (kinematics, collision shapes, masses).
     The same on every machine; any change to one of those facts changes it."""
     from .objects import get_object
     from .robots import get_robot
-    text = json.dumps(_canonical((get_robot(robot), get_object(obj), options)), sort_keys=True)
-    return hashlib.sha256(text.encode()).hexdigest()[:16]
+    spec = get_robot(robot)
+    text = json.dumps(_canonical((spec, get_object(obj), options)), sort_keys=True)
+    h = hashlib.sha256(text.encode())
+    with open(spec.urdf_path, "rb") as fh:
+        h.update(fh.read())
+    return h.hexdigest()[:16]
