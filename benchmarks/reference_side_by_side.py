@@ -370,7 +370,9 @@ def cmd_hold(a):
     """Each of our states (``states``) set in the reference's scene: their arm and finger joints to ours, their
     object where ours lies against the hand root (the hand root in the same place in both: the two arms'
     kinematics are the same, and the object keeps its rest offset between the two object frames), then
-    the reference's 1 s hold (arm held, gripper closed) and its success test."""
+    the reference's 1 s hold (arm held, gripper closed) and its success test. Each row keeps, after 1,
+    10, 50 and all of the hold's steps, the summed normal force of the robot's contacts with the object
+    and how far the object has dropped, beside our hand-object normal force at the motion's end."""
     st = json.load(open(a.states))
     if (st["robot"], st["object"]) != (a.robot, a.object):
         raise SystemExit(f"{a.states} holds {st['robot']} + {st['object']} states, not {a.robot} + {a.object}")
@@ -410,16 +412,21 @@ def cmd_hold(a):
         deepest = min([q[8] for q in p.getClosestPoints(env.robot_id, env.obj_id, 0.0)], default=0.0)
         z0 = pose[0][2]
         hold = np.hstack((env.get_joint_state(position=True, normalized=True), -1))
-        r_ = False
-        for _ in range(int(240 / steps)):
+        r_, trace, n = False, [], int(240 / steps)
+        for k in range(n):
             _, r_, _, _ = env.step(hold)
+            if k in (0, 9, 49, n - 1):  # the hand-object squeeze and the object's drop as the hold goes on
+                trace.append(dict(step=k + 1, normal_n=sum(c[9] for c in p.getContactPoints(env.robot_id, env.obj_id)),
+                                  drop_mm=1000 * (z0 - p.getBasePositionAndOrientation(env.obj_id)[0][2])))
         rows.append(dict(ours=r["success"], style=r["style"], held=bool(r_), penetration_mm=1000 * deepest,
-                         drop_mm=1000 * (z0 - p.getBasePositionAndOrientation(env.obj_id)[0][2])))
+                         drop_mm=trace[-1]["drop_mm"], ours_normal_n=r.get("hand_object_normal_n"), trace=trace))
     with open(a.output, "w") as fh:
         json.dump(dict(robot=a.robot, object=a.object, rows=rows), fh)
     ours = [r for r in rows if r["ours"]]
     print(f"wrote {a.output}: of our {len(ours)} grasps, {sum(r['held'] for r in ours)} hold in the reference's 1 s "
-          f"(median deepest penetration when set {np.median([r['penetration_mm'] for r in ours]) if ours else 0:.1f} mm)")
+          f"(median deepest penetration when set {np.median([r['penetration_mm'] for r in ours]) if ours else 0:.1f} mm; "
+          f"median hand-object normal force after 10 steps {np.median([r['trace'][1]['normal_n'] for r in ours]) if ours else 0:.1f} N, "
+          f"ours at the motion's end {np.median([r['ours_normal_n'] or 0 for r in ours]) if ours else 0:.1f} N)")
 
 
 def _write(path, who, obj, rows, seconds, robot):
