@@ -371,8 +371,9 @@ def cmd_hold(a):
     object where ours lies against the hand root (the hand root in the same place in both: the two arms'
     kinematics are the same, and the object keeps its rest offset between the two object frames), then
     the reference's 1 s hold (arm held, gripper closed) and its success test. Each row keeps, after 1,
-    10, 50 and all of the hold's steps, the summed normal force of the robot's contacts with the object
-    and how far the object has dropped, beside our hand-object normal force at the motion's end."""
+    10, 50 and all of the hold's steps, the summed normal force of the robot's contacts with the object,
+    how far the object has dropped and each hand joint's [position, applied motor torque], beside our
+    hand-object normal force at the motion's end."""
     st = json.load(open(a.states))
     if (st["robot"], st["object"]) != (a.robot, a.object):
         raise SystemExit(f"{a.states} holds {st['robot']} + {st['object']} states, not {a.robot} + {a.object}")
@@ -396,6 +397,13 @@ def cmd_hold(a):
     if hand is None:
         raise SystemExit(f"the reference's {a.robot} has no link {st['hand_link']} to hold our object against")
     offset = p.multiplyTransforms(*p.invertTransform(*theirs(st["object_rest"])), *rest_theirs)
+    names = {i: p.getJointInfo(env.robot_id, i)[1].decode() for i in joints.values()}
+
+    def below_hand(i):  # a joint that moves a link of the hand
+        while i > hand:
+            i = p.getJointInfo(env.robot_id, i)[16]
+        return i == hand
+    fingers = [i for i in sorted(names) if i > hand and below_hand(i) and p.getJointInfo(env.robot_id, i)[2] != p.JOINT_FIXED]
     rows = []
     for r in st["rows"]:
         env.reset(load="state")
@@ -415,9 +423,11 @@ def cmd_hold(a):
         r_, trace, n = False, [], int(240 / steps)
         for k in range(n):
             _, r_, _, _ = env.step(hold)
-            if k in (0, 9, 49, n - 1):  # the hand-object squeeze and the object's drop as the hold goes on
+            if k in (0, 9, 49, n - 1):  # the squeeze, the object's drop and the fingers' joints as the hold goes on
                 trace.append(dict(step=k + 1, normal_n=sum(c[9] for c in p.getContactPoints(env.robot_id, env.obj_id)),
-                                  drop_mm=1000 * (z0 - p.getBasePositionAndOrientation(env.obj_id)[0][2])))
+                                  drop_mm=1000 * (z0 - p.getBasePositionAndOrientation(env.obj_id)[0][2]),
+                                  fingers={names[j]: [js[0], js[3]] for j, js in
+                                           zip(fingers, p.getJointStates(env.robot_id, fingers))}))
         rows.append(dict(ours=r["success"], style=r["style"], held=bool(r_), penetration_mm=1000 * deepest,
                          drop_mm=trace[-1]["drop_mm"], ours_normal_n=r.get("hand_object_normal_n"), trace=trace))
     with open(a.output, "w") as fh:

@@ -1,0 +1,152 @@
+"""Which physics a set of grasps depends on: the same genomes replayed on the native backend, once as
+the scene is and once under each single change to the model (a lever), counting the grasps kept.
+
+A style of grasp that one lever removes while another style keeps most of its grasps points at what
+holds it: Pepper's in-out mug grasps fall to 1 of 100 with half the fingers' torque caps, where its
+handle grasps keep 47 (experiments/README.md §V-A). Open-loop replays are sensitive to any change
+near contact, so read a lever against the others, not against the baseline alone.
+
+    python benchmarks/grasp_levers.py --robot pepper --object mug -g io.npy -g handle.npy [--run RUN]
+        [--levers baseline "finger torque x0.5" ...] [--threads N] [-o levers.json]
+
+``-g`` takes genomes written by ``reference_side_by_side.py genomes`` (``--from-run RUN --style S``);
+``--run`` replays with that run's physics options and interpolation.
+"""
+import argparse
+import json
+import os
+import sys
+
+import mujoco
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def _hand_actuators(m, sc):
+    return [int(i) for i in np.atleast_1d(sc.grip_act)]
+
+
+def _contact_geoms(m, sc):
+    """The object's and the hand's geoms."""
+    from reference_side_by_side import _subtree
+    bodies = set(_subtree(m, sc.object_body)) | set(_subtree(m, sc.hand_root_body))
+    return [g for g in range(m.ngeom) if m.geom_bodyid[g] in bodies]
+
+
+def _scale_caps(f):
+    def lever(m, sc):
+        for i in _hand_actuators(m, sc):
+            m.actuator_forcerange[i] *= f
+    return lever
+
+
+def _scale_gain(f):
+    def lever(m, sc):
+        for i in _hand_actuators(m, sc):
+            m.actuator_gainprm[i, 0] *= f
+            m.actuator_biasprm[i, 1] *= f
+    return lever
+
+
+def _contacts(field, value):
+    def lever(m, sc):
+        for g in _contact_geoms(m, sc):
+            getattr(m, field)[g, :len(value)] = value
+    return lever
+
+
+def _contact_friction(f):
+    def lever(m, sc):
+        for g in _contact_geoms(m, sc):
+            m.geom_friction[g, 0] *= f
+    return lever
+
+
+def _cone(m, sc):
+    m.opt.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
+
+
+#: the model fields the levers change
+_FIELDS = ("actuator_forcerange", "actuator_gainprm", "actuator_biasprm", "geom_solref", "geom_solimp", "geom_friction")
+
+#: each lever changes a compiled model in place (the hand: the gripper's actuators; contacts: the
+#: object's and the hand's geoms)
+LEVERS = {
+    "baseline": lambda m, sc: None,
+    "finger torque x0.5": _scale_caps(0.5),
+    "finger torque x0": _scale_caps(0.0),
+    "finger gain x0.1": _scale_gain(0.1),
+    "elliptic cone": _cone,
+    "stiffer contacts (solref 0.002)": _contacts("geom_solref", (0.002,)),
+    "harder contacts (solimp 0.99)": _contacts("geom_solimp", (0.99, 0.999)),
+    "contact friction x0.7": _contact_friction(0.7),
+}
+
+
+def replay(robot, obj, genome_sets, levers, run=None, threads=None):
+    """{lever: [grasps kept of each genome set]} on the native backend."""
+    from nsmbs_jax.errors import InputError
+    from nsmbs_jax.evaluate import make_evaluator
+    from nsmbs_jax.scenes import SceneOptions
+    unknown = [v for v in levers if v not in LEVERS]
+    if unknown:
+        raise InputError(f"unknown lever {', '.join(map(repr, unknown))} (known: {', '.join(map(repr, LEVERS))})")
+    opts, interp = SceneOptions(), "cubic"
+    if run:
+        from nsmbs_jax.runs.folder import run_config, scene_options
+        cfg = run_config(run)
+        opts, interp = scene_options(cfg), cfg.get("interpolation", "cubic")
+    ev = make_evaluator(robot, obj, "native", threads=threads, interpolation=interp, options=opts)
+    # the C threads step models of their own (shared by every evaluator of the scene): change those,
+    # and put every field a lever touches back before the next
+    models = list({id(x): x for x in (ev._native.sim_model, ev._native.model)}.values())
+    kept = [({f: getattr(m, f).copy() for f in _FIELDS}, int(m.opt.cone)) for m in models]
+    out = {}
+    try:
+        for name in levers:
+            for m in models:
+                LEVERS[name](m, ev.scene)
+            out[name] = [int(np.asarray(ev(g).success).sum()) for g in genome_sets]
+            for m, (fields, cone) in zip(models, kept):
+                for f, v in fields.items():
+                    getattr(m, f)[:] = v
+                m.opt.cone = cone
+    finally:
+        for m, (fields, cone) in zip(models, kept):
+            for f, v in fields.items():
+                getattr(m, f)[:] = v
+            m.opt.cone = cone
+    return out
+
+
+def main(argv=None):
+    from nsmbs_jax.errors import InputError
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--robot", required=True)
+    p.add_argument("--object", required=True)
+    p.add_argument("-g", "--genomes", action="append", required=True, help="a .npy of genomes (repeat for more sets)")
+    p.add_argument("--run", default=None, help="replay with this run folder's physics options")
+    p.add_argument("--levers", nargs="+", default=list(LEVERS), help=f"of: {', '.join(LEVERS)}")
+    p.add_argument("--threads", type=int, default=None)
+    p.add_argument("-o", "--output", default=None)
+    a = p.parse_args(argv)
+    try:
+        sets = [np.load(f) for f in a.genomes]
+        res = replay(a.robot, a.object, sets, a.levers, a.run, a.threads)
+    except (InputError, OSError, ValueError) as exc:
+        print(f"grasp_levers: {exc}", file=sys.stderr)
+        return 2
+    names = [os.path.basename(f) for f in a.genomes]
+    print("| lever | " + " | ".join(f"{n} ({len(s)})" for n, s in zip(names, sets)) + " |")
+    print("|---|" + "---|" * len(sets))
+    for lever, kept in res.items():
+        print(f"| {lever} | " + " | ".join(map(str, kept)) + " |")
+    if a.output:
+        with open(a.output, "w") as fh:
+            json.dump(dict(robot=a.robot, object=a.object, genomes=names, sizes=[len(s) for s in sets], kept=res), fh, indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
