@@ -102,21 +102,20 @@ def replay(robot, obj, genome_sets, levers, run=None, threads=None):
     # and put every field a lever touches back before the next
     models = list({id(x): x for x in (ev._native.sim_model, ev._native.model)}.values())
     kept = [({f: getattr(m, f).copy() for f in _FIELDS}, int(m.opt.cone)) for m in models]
-    out = {}
-    try:
-        for name in levers:
-            for m in models:
-                LEVERS[name](m, ev.scene)
-            out[name] = [int(np.asarray(ev(g).success).sum()) for g in genome_sets]
-            for m, (fields, cone) in zip(models, kept):
-                for f, v in fields.items():
-                    getattr(m, f)[:] = v
-                m.opt.cone = cone
-    finally:
+
+    def restore():
         for m, (fields, cone) in zip(models, kept):
             for f, v in fields.items():
                 getattr(m, f)[:] = v
             m.opt.cone = cone
+    out = {}
+    for name in levers:
+        try:
+            for m in models:
+                LEVERS[name](m, ev.scene)
+            out[name] = [int(np.asarray(ev(g).success).sum()) for g in genome_sets]
+        finally:
+            restore()
     return out
 
 
