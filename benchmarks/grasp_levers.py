@@ -7,7 +7,8 @@ handle grasps keep 47 (experiments/README.md §V-A). Open-loop replays are sensi
 near contact, so read a lever against the others, not against the baseline alone.
 
     python benchmarks/grasp_levers.py --robot pepper --object mug -g io.npy -g handle.npy [--run RUN]
-        [--levers baseline "finger torque x0.5" ...] [--threads N] [-o levers.json]
+        [--levers baseline "finger torque x0.5" "elliptic cone + contact friction x0.7" ...]
+        [--threads N] [-o levers.json]
 
 ``-g`` takes genomes written by ``reference_side_by_side.py genomes`` (``--from-run RUN --style S``);
 ``--run`` replays with that run's physics options and interpolation.
@@ -49,6 +50,25 @@ def _scale_gain(f):
     return lever
 
 
+def _stall_gains(gains):
+    """Each named hand joint's servo gain set to ``gains[name]`` (N m/rad), damping scaled with it."""
+    def lever(m, sc):
+        for i in _hand_actuators(m, sc):
+            name = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, m.actuator_trnid[i, 0])
+            f = gains[name] / m.actuator_gainprm[i, 0]
+            m.actuator_gainprm[i, 0] *= f
+            m.actuator_biasprm[i, 1:3] *= f
+    return lever
+
+
+#: Pepper's finger motors in the reference held against an immovable mug (``reference_side_by_side.py
+#: hold --static-object`` on 100 in-out and 100 handle grasps): the median motor torque over joint
+#: error after 1 s, N m/rad. Bullet's position motor against a stop gives far less than its cap: its
+#: impulse grows by about the joint's inertia times its target speed in each of the solver's iterations
+_PEPPER_STALL = {**{f"LFinger{i}{k}": g for i in (1, 2, 3, 4) for k, g in ((1, 0.25), (2, 0.25), (3, 0.025))},
+                 "LThumb1": 0.25, "LThumb2": 0.1}
+
+
 def _contacts(field, value):
     def lever(m, sc):
         for g in _contact_geoms(m, sc):
@@ -77,6 +97,7 @@ LEVERS = {
     "finger torque x0.5": _scale_caps(0.5),
     "finger torque x0": _scale_caps(0.0),
     "finger gain x0.1": _scale_gain(0.1),
+    "finger gains as the reference's stall": _stall_gains(_PEPPER_STALL),
     "elliptic cone": _cone,
     "stiffer contacts (solref 0.002)": _contacts("geom_solref", (0.002,)),
     "harder contacts (solimp 0.99)": _contacts("geom_solimp", (0.99, 0.999)),
@@ -89,7 +110,7 @@ def replay(robot, obj, genome_sets, levers, run=None, threads=None):
     from nsmbs_jax.errors import InputError
     from nsmbs_jax.evaluate import make_evaluator
     from nsmbs_jax.scenes import SceneOptions
-    unknown = [v for v in levers if v not in LEVERS]
+    unknown = [v for name in levers for v in name.split(" + ") if v not in LEVERS]
     if unknown:
         raise InputError(f"unknown lever {', '.join(map(repr, unknown))} (known: {', '.join(map(repr, LEVERS))})")
     opts, interp = SceneOptions(), "cubic"
@@ -112,7 +133,8 @@ def replay(robot, obj, genome_sets, levers, run=None, threads=None):
     for name in levers:
         try:
             for m in models:
-                LEVERS[name](m, ev.scene)
+                for part in name.split(" + "):  # levers joined by " + " act together
+                    LEVERS[part](m, ev.scene)
             out[name] = [int(np.asarray(ev(g).success).sum()) for g in genome_sets]
         finally:
             restore()
@@ -126,7 +148,7 @@ def main(argv=None):
     p.add_argument("--object", required=True)
     p.add_argument("-g", "--genomes", action="append", required=True, help="a .npy of genomes (repeat for more sets)")
     p.add_argument("--run", default=None, help="replay with this run folder's physics options")
-    p.add_argument("--levers", nargs="+", default=list(LEVERS), help=f"of: {', '.join(LEVERS)}")
+    p.add_argument("--levers", nargs="+", default=list(LEVERS), help=f"of: {', '.join(LEVERS)}; levers joined by ' + ' act together")
     p.add_argument("--threads", type=int, default=None)
     p.add_argument("-o", "--output", default=None)
     a = p.parse_args(argv)

@@ -373,7 +373,8 @@ def cmd_hold(a):
     the reference's 1 s hold (arm held, gripper closed) and its success test. Each row keeps, after 1,
     10, 50 and all of the hold's steps, the summed normal force of the robot's contacts with the object,
     how far the object has dropped and each hand joint's [position, applied motor torque], beside our
-    hand-object normal force at the motion's end."""
+    hand-object normal force at the motion's end. ``--static-object`` makes the object immovable, so the
+    traces show the hand's motors against a rigid stop."""
     st = json.load(open(a.states))
     if (st["robot"], st["object"]) != (a.robot, a.object):
         raise SystemExit(f"{a.states} holds {st['robot']} + {st['object']} states, not {a.robot} + {a.object}")
@@ -404,9 +405,10 @@ def cmd_hold(a):
             i = p.getJointInfo(env.robot_id, i)[16]
         return i == hand
     fingers = [i for i in sorted(names) if i > hand and below_hand(i) and p.getJointInfo(env.robot_id, i)[2] != p.JOINT_FIXED]
-    rows = []
+    rows, mass = [], p.getDynamicsInfo(env.obj_id, -1)[0]
     for r in st["rows"]:
         env.reset(load="state")
+        p.changeDynamics(env.obj_id, -1, mass=0.0 if a.static_object else mass)  # mass 0: pybullet's immovable body
         for n, v in r["q"].items():
             if n in joints:
                 p.resetJointState(env.robot_id, joints[n], v)
@@ -437,6 +439,21 @@ def cmd_hold(a):
           f"(median deepest penetration when set {np.median([r['penetration_mm'] for r in ours]) if ours else 0:.1f} mm; "
           f"median hand-object normal force after 10 steps {np.median([r['trace'][1]['normal_n'] for r in ours]) if ours else 0:.1f} N, "
           f"ours at the motion's end {np.median([r['ours_normal_n'] or 0 for r in ours]) if ours else 0:.1f} N)")
+
+
+def cmd_inertia(a):
+    """Each movable joint's effective inertia in the reference, 1 / (M^-1)_ii of its multibody at the scene's
+    start: what a Bullet position motor of that joint presses with against a stop scales with
+    (``bullet_motor_stall.py``; ``GripperSpec.bullet_inertia``)."""
+    env, _ = _reference_env(a.grab, "cube", a.robot)
+    p, rid = env.p, env.robot_id
+    env.reset(load="state")
+    movable = [i for i in range(p.getNumJoints(rid)) if p.getJointInfo(rid, i)[2] != p.JOINT_FIXED]
+    m = np.array(p.calculateMassMatrix(rid, [p.getJointState(rid, i)[0] for i in movable]))
+    inv = np.linalg.inv(m)[-len(movable):, -len(movable):]  # the joints' block (after a floating base's)
+    print("| joint | inertia (kg m^2 or kg) |\n|---|---|")
+    for k, i in enumerate(movable):
+        print(f"| {p.getJointInfo(rid, i)[1].decode()} | {1 / inv[k, k]:.3g} |")
 
 
 def _write(path, who, obj, rows, seconds, robot):
@@ -658,8 +675,13 @@ def main():
     s.add_argument("--object", required=True, choices=["cube", "sphere", "mug", "pin", "gamepad"])
     s.add_argument("--states", required=True, help="the output of `states`")
     s.add_argument("--mesh-stand-in", help="a mesh file put where a visual mesh of theirs is missing")
+    s.add_argument("--static-object", action="store_true", help="the object immovable (its motors against a rigid stop)")
     s.add_argument("-o", "--output", required=True)
     s.set_defaults(func=cmd_hold)
+    s = sub.add_parser("inertia")
+    s.add_argument("--grab", required=True)
+    s.add_argument("--robot", **robot)
+    s.set_defaults(func=cmd_inertia)
     s = sub.add_parser("track")
     s.add_argument("--grab", required=True)
     s.add_argument("--robot", **robot)

@@ -19,10 +19,12 @@ ALGOS = tuple(ALGORITHMS)  # nsmbs, nsmbs-no-b2, nsmbs-no-b3, ns, map-elites, ra
 #: the paper's experiments: (robot, object, algorithm) cells, the paper's budget (generations, seeds)
 #: and, by robot, RunConfig fields that differ from the scene defaults. Pepper's hand links have
 #: Bullet's default 0.5 in the reference (a mug contact of 0.25) and 1.0 in the scene, which keeps a
-#: known Pepper + cube grasp; §V-A's Pepper runs with the reference's (docs/fidelity.md).
+#: known Pepper + cube grasp, and its fingers press as Bullet's position motors do, far under their
+#: caps, where the scene's servos reach them: §V-A's Pepper runs with the reference's friction and
+#: motors (docs/fidelity.md).
 EXPERIMENTS = {
     "multi_robot": dict(section="§V-A", cells=[(r, "mug", "nsmbs") for r in ("baxter", "pepper", "kuka_iiwa14")],
-                        generations=1000, seeds=10, options={"pepper": {"hand_friction": 0.5}}),
+                        generations=1000, seeds=10, options={"pepper": {"hand_friction": 0.5, "gripper_motors": "bullet"}}),
     "comparison": dict(section="§V-B", cells=[("baxter", "mug", a) for a in ALGOS], generations=2000, seeds=20),
     "objects": dict(section="§V-C", cells=[("baxter", o, "nsmbs") for o in ("cube", "sphere", "mug", "pin", "gamepad")],
                     generations=1000, seeds=10),

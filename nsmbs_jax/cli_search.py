@@ -45,7 +45,7 @@ def _run_config(args):
     over = dict(robot=args.robot, object=args.object, algo=args.algo, seeds=args.seeds, seed=args.seed,
                 generations=args.generations, backend=args.backend, threads=args.threads,
                 checkpoint_every=args.checkpoint_every, gripper_slot=args.gripper_slot, interpolation=args.interpolation,
-                hand_friction=args.hand_friction)
+                hand_friction=args.hand_friction, gripper_motors=args.gripper_motors)
     if args.solver:
         over.update(iterations=args.solver[0], ls_iterations=args.solver[1])
     if args.no_sleep:
@@ -265,6 +265,9 @@ def add_commands(sub):
     s.add_argument("--hand-friction", type=float, dest="hand_friction", metavar="MU",
                    help="one sliding coefficient for every hand link, so a hand-object contact has mu_object x MU "
                         "(default: the robot's reference values; 0.5 is the reference's Pepper, docs/fidelity.md)")
+    s.add_argument("--gripper-motors", choices=("servo", "bullet"), default="servo", dest="gripper_motors",
+                   help="servo: each gripper joint a position servo up to its torque cap; bullet: as the reference's "
+                        "Bullet position motors press, far under their caps on Pepper's fingers (docs/fidelity.md)")
     from .policy import INTERPOLATIONS
     s.add_argument("--interpolation", choices=INTERPOLATIONS,
                    help="joint targets between the genome's waypoints: cubic, or quadratic-spline (the authors' "

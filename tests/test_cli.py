@@ -175,6 +175,9 @@ def test_solver_and_sleep_flags_set_the_physics():
     cfg = _run_config(p.parse_args(["run", "--robot", "pepper", "--object", "mug", "--hand-friction", "0.5"]))
     assert cfg.hand_friction == 0.5 and cfg.scene_options().hand_friction == 0.5 and cfg.to_dict()["hand_friction"] == 0.5
     assert _run_config(p.parse_args(["run"])).scene_options().hand_friction is None
+    cfg = _run_config(p.parse_args(["run", "--robot", "pepper", "--object", "mug", "--gripper-motors", "bullet"]))
+    assert cfg.scene_options().gripper_motors == "bullet" and cfg.to_dict()["gripper_motors"] == "bullet"
+    assert _run_config(p.parse_args(["run"])).scene_options().gripper_motors == "servo"
 
 
 def test_every_search_field_is_a_run_flag():

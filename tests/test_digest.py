@@ -40,6 +40,15 @@ def test_a_changed_fact_changes_it(monkeypatch, change):
 
 def test_options_change_it():
     assert facts_digest("pepper", "mug", SceneOptions()) != facts_digest("pepper", "mug", SceneOptions(hand_friction=0.5))
+    assert facts_digest("pepper", "mug", SceneOptions()) != facts_digest("pepper", "mug", SceneOptions(gripper_motors="bullet"))
+
+
+def test_a_later_field_at_its_default_is_left_out_so_the_scenes_it_does_not_change_keep_their_digest():
+    from nsmbs_jax.scenes.digest import _canonical
+    assert "gripper_motors" not in _canonical(SceneOptions())
+    assert _canonical(SceneOptions(gripper_motors="bullet"))["gripper_motors"] == "bullet"
+    assert "bullet_inertia" not in _canonical(ROBOTS["kuka_iiwa14"].gripper)
+    assert len(_canonical(ROBOTS["pepper"].gripper)["bullet_inertia"]) == 14
 
 
 def test_a_changed_model_file_changes_it(monkeypatch, tmp_path):

@@ -455,18 +455,23 @@ def test_reference_states_of_a_known_grasp_and_its_near_miss(tmp_path):
 
 def test_grasp_levers_keep_a_known_grasp_as_it_is_and_lose_it_without_finger_torque(tmp_path):
     """Pepper's known cube grasp survives the baseline replay and no replay with the hand's torque caps
-    at zero; a lever leaves the shared scene model as it found it, and an unknown one is one line, exit 2."""
+    at zero, alone or joined to another lever; a lever leaves the shared scene model as it found it, and
+    an unknown one is one line, exit 2."""
+    from nsmbs_jax.errors import InputError
     sys.path.insert(0, os.path.join(ROOT, "benchmarks"))
     import grasp_levers
     from nsmbs_jax.evaluate import make_evaluator
     fx = json.load(open(os.path.join(ROOT, "tests", "fixtures", "grasps.json")))["pepper/cube"]
     g = np.array([fx["good"]])
     caps = make_evaluator("pepper", "cube", "native", threads=1)._native.sim_model.actuator_forcerange.copy()
-    kept = grasp_levers.replay("pepper", "cube", [g], ["baseline", "finger torque x0", "baseline"], threads=1)
-    assert kept == {"baseline": [1], "finger torque x0": [0]}
+    kept = grasp_levers.replay("pepper", "cube", [g], ["baseline", "finger torque x0", "baseline",
+                                                        "elliptic cone + finger torque x0"], threads=1)
+    assert kept == {"baseline": [1], "finger torque x0": [0], "elliptic cone + finger torque x0": [0]}
     np.testing.assert_array_equal(make_evaluator("pepper", "cube", "native", threads=1)._native.sim_model.actuator_forcerange, caps)
     np.save(tmp_path / "g.npy", g)
     r = subprocess.run([sys.executable, os.path.join(ROOT, "benchmarks", "grasp_levers.py"), "--robot", "pepper",
                         "--object", "cube", "-g", str(tmp_path / "g.npy"), "--levers", "no such lever"],
                        capture_output=True, text=True, cwd=ROOT)
     assert r.returncode == 2 and r.stderr.count("\n") == 1 and "unknown lever 'no such lever'" in r.stderr
+    with pytest.raises(InputError, match="unknown lever 'stiffer'"):
+        grasp_levers.replay("pepper", "cube", [g], ["baseline + stiffer"], threads=1)

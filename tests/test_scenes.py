@@ -333,6 +333,47 @@ def test_hand_friction_gives_every_hand_contact_one_link_coefficient(robot):
         SceneOptions(hand_friction=-1.0)
 
 
+def _bullet_stall_reference(inertia, cap, vmax, error, iterations=50, step=1 / 240, gain=0.1):
+    """A Bullet position motor against a stop after its solver's iterations (benchmarks/bullet_motor_stall.py)."""
+    return min(cap, iterations * inertia * min(vmax, gain * error / step) / step)
+
+
+def test_bullet_gripper_motors_press_as_bullet_solver_does():
+    """``SceneOptions(gripper_motors="bullet")``: each Pepper finger servo's stalled torque at any error is
+    the Bullet motor's (a NumPy reference of its solver iterations), far under the 0.144 N m cap on the
+    light distal links; the free fingers close at Bullet's rate (24/s, at most the URDF's 12.56 rad/s);
+    a robot whose gripper has no such motors, and a bad value, are one line each."""
+    bullet = build_scene("pepper", "mug", SceneOptions(gripper_motors="bullet", sleep=False))
+    m, g = bullet.model, bullet.robot.gripper
+    for act, inertia in zip(bullet.grip_act, g.bullet_inertia):
+        for error in (0.05, 0.2, 0.5, 0.8):
+            servo = np.clip(m.actuator_gainprm[act, 0] * error, *m.actuator_forcerange[act])
+            assert servo == pytest.approx(_bullet_stall_reference(inertia, 0.144, 12.56, error), rel=1e-9)
+    distal = [a for a, n in zip(bullet.grip_act, g.joints) if n.endswith("3")]
+    assert m.actuator_forcerange[distal, 1].max() < 0.2 * 0.144
+    # closing freely from open: Bullet's first-order approach, integrated finely
+    d = mujoco.MjData(m)
+    mujoco.mj_resetDataKeyframe(m, d, m.key("start").id)
+    d.ctrl[bullet.grip_act] = 0.0
+    qadr = m.jnt_qposadr[m.actuator_trnid[bullet.grip_act, 0]]
+    dofs = m.jnt_dofadr[m.actuator_trnid[bullet.grip_act, 0]]
+    q, before = 0.872665, np.zeros(14)
+    for k in range(1, 41):
+        mujoco.mj_step(m, d)
+        for _ in range(50):
+            q -= min(12.56, 24.0 * q) * m.opt.timestep / 50
+        if k in (5, 10, 20, 40):
+            np.testing.assert_allclose(d.qpos[qadr], q, atol=0.12 if k < 40 else 0.02)
+        assert not ((d.qvel[dofs] * before < 0) & (np.abs(d.qvel[dofs]) > 0.5)).any(), f"a finger rings at step {k}"
+        before = d.qvel[dofs].copy()
+    servo = build_scene("pepper", "mug", SceneOptions(sleep=False)).model
+    assert servo.actuator_forcerange[bullet.grip_act, 1].tolist() == [0.144] * 14
+    with pytest.raises(InputError, match="has no Bullet gripper motors"):
+        build_scene("kuka_iiwa14", "cube", SceneOptions(gripper_motors="bullet"))
+    with pytest.raises(InputError, match="gripper motors must be one of servo, bullet"):
+        SceneOptions(gripper_motors="stiff")
+
+
 @pytest.mark.parametrize("robot,links", [("baxter", {"left_gripper_base", "l_gripper_l_finger", "l_gripper_l_finger_tip",
                                                       "l_gripper_r_finger", "l_gripper_r_finger_tip"}),
                                          ("kuka_iiwa14", {"left_finger", "left_finger_base", "left_finger_tip", "right_finger",

@@ -33,6 +33,9 @@ class RunConfig:
     values (``SceneOptions.hand_friction``; ``None``: the robot's), e.g. 0.5 for Pepper, the
     reference's (Bullet's default), where the scene keeps 1.0.
 
+    ``gripper_motors`` is ``"servo"`` or ``"bullet"``: the gripper joints press as the reference's Bullet
+    position motors do, far under their caps on Pepper's light fingers (``SceneOptions.gripper_motors``).
+
     ``sleep`` is MuJoCo's sleeping on the CPU (``SceneOptions.sleep``): an untouched object at rest
     is not simulated, so the native backend runs faster; MJX and Warp run without it either way.
 
@@ -56,6 +59,7 @@ class RunConfig:
     sleep: bool = True
     gripper_slot: int | None = None
     hand_friction: float | None = None
+    gripper_motors: str = "servo"
     checkpoint_every: int = 10
     search: SearchConfig = field(default_factory=SearchConfig)
     vary: dict = field(default_factory=dict)
@@ -115,7 +119,8 @@ class RunConfig:
         """The physics options of the run's scene."""
         from ..scenes import SceneOptions
         return SceneOptions(iterations=self.iterations, ls_iterations=self.ls_iterations, sleep=self.sleep,
-                            gripper_slot=self.gripper_slot, hand_friction=self.hand_friction)
+                            gripper_slot=self.gripper_slot, hand_friction=self.hand_friction,
+                            gripper_motors=self.gripper_motors)
 
     def search_config(self) -> SearchConfig:
         """The static search configuration: ``k`` widened to the largest per-run ``k``."""

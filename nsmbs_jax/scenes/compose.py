@@ -15,7 +15,7 @@ import numpy as np
 
 from ..errors import InputError
 from .objects import MUG_PARTS, ObjectSpec, get_object
-from .robots import RobotSpec, get_robot
+from .robots import BULLET_POSITION_GAIN, BULLET_SOLVER_ITERATIONS, BULLET_STEP, RobotSpec, get_robot
 from .urdf_import import ImportOptions, import_urdf
 
 # geom classes (also the contype bit of each class)
@@ -34,6 +34,27 @@ TABLE_FRICTION = 1.0
 #: object: a hand link ``mu_object * mu_link`` (RobotSpec.link_friction), the table and the floor
 #: ``mu_object * TABLE_FRICTION``; MuJoCo's maximum then is the product on every object contact.
 OBJECT_FRICTION = 1e-3
+
+GRIPPER_MOTORS = ("servo", "bullet")
+#: reflected inertia of a gripper joint under Bullet motors: about the least with which Pepper's
+#: fingers close without oscillating at a 5 ms step (1e-5 rings where a servo is at its cap, 1e-6
+#: diverges); they then follow Bullet's free closing within 0.11 rad (tests/test_scenes.py)
+BULLET_GRIPPER_ARMATURE = 3e-5
+
+
+def bullet_motor(inertia, cap, max_velocity, iterations=BULLET_SOLVER_ITERATIONS, step=BULLET_STEP,
+                 rate=BULLET_POSITION_GAIN):
+    """(kp, kv, torque cap) of a position servo that presses as a Bullet position motor on a joint of
+    effective ``inertia`` (kg m^2, or kg for a slide): Bullet solves the motor as one row of its iterative
+    solver, a velocity target ``min(max_velocity, rate * error)`` whose impulse grows, in each of the
+    solver's ``iterations``, by at most what brings the joint to that velocity. Against a stop (an object
+    in the hand) it presses ``min(cap, iterations * inertia * min(max_velocity, rate * error) / step)``
+    (``benchmarks/bullet_motor_stall.py`` measures it): kp = iterations * inertia * rate / step, the torque
+    cap at ``max_velocity``, and kv = iterations * inertia / step, so that the joint moves freely at
+    ``rate * error`` as Bullet's does."""
+    k = iterations * inertia / step
+    return k * rate, k, min(cap, k * max_velocity)
+
 
 INTEGRATORS = {"implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST, "euler": mujoco.mjtIntegrator.mjINT_EULER}
 
@@ -74,6 +95,12 @@ class SceneOptions:
     contact has ``mu_object * hand_friction`` (Bullet's product; :data:`OBJECT_FRICTION`); ``None``
     (the default) keeps each robot's. Pepper's links are 1.0 here where the reference leaves Bullet's
     default 0.5 (docs/fidelity.md): ``hand_friction=0.5`` is the reference's Pepper-mug contact.
+
+    ``gripper_motors`` is ``"servo"`` (the default: each gripper joint a position servo of the robot's
+    gain, at most its torque cap) or ``"bullet"``: each joint presses as a Bullet position motor does
+    (:func:`bullet_motor`), far under its cap on light links (Pepper's fingers: docs/fidelity.md).
+    Only for a gripper whose command jumps (Pepper's): the servo itself then approaches its target at
+    Bullet's rate.
     """
 
     timestep: float = 0.005
@@ -85,6 +112,11 @@ class SceneOptions:
     integrator: str = "implicitfast"
     gripper_slot: int | None = None
     hand_friction: float | None = None
+    gripper_motors: str = "servo"
+
+    #: options that a scene digest leaves out while at their default, so that the scenes they do not
+    #: change keep the digest they had before the option existed
+    DIGEST_OMITS_DEFAULT = ("gripper_motors",)
 
     def __post_init__(self):
         from ..errors import InputError
@@ -101,6 +133,8 @@ class SceneOptions:
         if self.hand_friction is not None and (isinstance(self.hand_friction, bool) or not isinstance(self.hand_friction, (int, float))
                                                or not 0 < self.hand_friction <= 10):
             raise InputError(f"hand friction must be a number in (0, 10] or none, got {self.hand_friction!r}")
+        if self.gripper_motors not in GRIPPER_MOTORS:
+            raise InputError(f"gripper motors must be one of {', '.join(GRIPPER_MOTORS)}, got {self.gripper_motors!r}")
 
 
 def gripper_slot(robot: RobotSpec, obj: ObjectSpec, options: SceneOptions) -> int | None:
@@ -289,6 +323,8 @@ def _build_spec(robot: RobotSpec, obj: ObjectSpec, options: SceneOptions) -> muj
             default = 0.001 if robot.name != "pepper" else 1e-4
             j.armature = robot.gripper.armature if robot.gripper.armature is not None else default
             j.damping = [0.1 if robot.name != "pepper" else 0.002, 0, 0]
+            if options.gripper_motors == "bullet":  # the servo's own damping moves the joint (Bullet has neither)
+                j.armature, j.damping = BULLET_GRIPPER_ARMATURE, [0.0, 0, 0]
     slot = gripper_slot(robot, obj, options)
     if slot is not None:  # move each finger's mount outward along its joint axis
         fs = robot.finger_slots
@@ -372,15 +408,30 @@ def _build_spec(robot: RobotSpec, obj: ObjectSpec, options: SceneOptions) -> muj
     return spec
 
 
+def _bullet_gripper_motors(spec, robot):
+    """Each gripper joint's servo as :func:`bullet_motor`, from the joint's effective inertia in the
+    reference (:attr:`~nsmbs_jax.scenes.robots.GripperSpec.bullet_inertia`), its URDF velocity and the
+    gripper's torque cap."""
+    g = robot.gripper
+    if g.gain is not None or g.bullet_inertia is None:
+        raise InputError(f"robot '{robot.name}' has no Bullet gripper motors (they need a gripper command that jumps "
+                         "and the reference's joint inertias: pepper)")
+    for name, inertia in zip(g.joints, g.bullet_inertia):
+        kp, kv, cap = bullet_motor(inertia, g.force, _urdf_limits(robot.urdf_path)[name][1])
+        a = spec.actuator(f"act_{name}")
+        a.set_to_position(kp=kp, kv=kv)
+        a.forcerange = [-cap, cap]
+
+
 def _urdf_effort(robot, joint):
-    return _urdf_efforts(robot.urdf_path)[joint]
+    return _urdf_limits(robot.urdf_path)[joint][0]
 
 
 @functools.lru_cache(maxsize=8)
-def _urdf_efforts(path):
-    """Effort limit of every limited joint of a URDF (parsed once per file)."""
+def _urdf_limits(path):
+    """(effort, velocity) limits of every limited joint of a URDF (parsed once per file)."""
     import xml.etree.ElementTree as ET
-    return {j.get("name"): float(j.find("limit").get("effort"))
+    return {j.get("name"): (float(j.find("limit").get("effort")), float(j.find("limit").get("velocity", "nan")))
             for j in ET.parse(path).getroot().findall("joint") if j.find("limit") is not None}
 
 
@@ -419,6 +470,8 @@ def build_scene(robot: str, obj: str, options: SceneOptions = SceneOptions()) ->
     ctrl = np.zeros(model.nu)
     ctrl[arm_act] = rspec.start_pose
     ctrl[grip_act] = rspec.gripper.open
+    if options.gripper_motors == "bullet":
+        _bullet_gripper_motors(spec, rspec)
     spec.add_key(name="start", qpos=qpos.tolist(), ctrl=ctrl.tolist())
     model = spec.compile()
     geom_class = model.geom_contype.copy().astype(np.int32)

@@ -10,7 +10,9 @@ import json
 def _canonical(x):
     """Plain JSON data for a spec: dataclasses by field, functions by their qualified name."""
     if dataclasses.is_dataclass(x) and not isinstance(x, type):
-        return {f.name: _canonical(getattr(x, f.name)) for f in dataclasses.fields(x)}
+        omit = getattr(x, "DIGEST_OMITS_DEFAULT", ())  # options added later, left out at their default
+        return {f.name: _canonical(getattr(x, f.name)) for f in dataclasses.fields(x)
+                if not (f.name in omit and getattr(x, f.name) == f.default)}
     if callable(x):
         return f"{x.__module__}.{x.__qualname__}"
     if isinstance(x, dict):

@@ -22,6 +22,9 @@ BULLET_FRICTION = 0.5
 #: how fast a position motor of the reference closes on its target (1/s): pybullet's default position
 #: gain 0.1 at 240 steps a second (the speed is this times the remaining distance, up to the motor's cap)
 BULLET_POSITION_GAIN = 24.0
+#: the reference engine's step (s) and its constraint solver's iterations (pybullet's defaults)
+BULLET_STEP = 1 / 240
+BULLET_SOLVER_ITERATIONS = 50
 
 
 @dataclass(frozen=True)
@@ -42,6 +45,13 @@ class GripperSpec:
     armature: float | None = None  # reflected inertia per joint (None: the scene's default)
     gain: float | None = None  # the command's approach rate (1/s), None: no approach (it jumps)
     speed: float | None = None  # cap on the commanded joint speed (None: no cap)
+    #: each joint's effective inertia in the reference's engine (kg m^2 or kg; None: not measured), for
+    #: ``SceneOptions(gripper_motors="bullet")``
+    bullet_inertia: tuple[float, ...] | None = None
+
+    #: fields a scene digest leaves out while at their default (added later: the scenes of the grippers
+    #: without them keep their digests)
+    DIGEST_OMITS_DEFAULT = ("bullet_inertia",)
 
 
 @dataclass(frozen=True)
@@ -284,7 +294,10 @@ ROBOTS: dict[str, RobotSpec] = {
         speed_limits=(2.27032, 7.33998, 9.22756, 7.33998, 9.22756, 17.3835),
         arm_kp=(600, 60, 40, 30, 30, 5),
         arm_kv=(60, 6, 4, 3, 3, 0.5),
-        gripper=GripperSpec(joints=_PEPPER_FINGERS, open=(0.872665,) * 14, closed=(0.0,) * 14, kp=0.5, force=0.144),
+        gripper=GripperSpec(joints=_PEPPER_FINGERS, open=(0.872665,) * 14, closed=(0.0,) * 14, kp=0.5, force=0.144,
+                            # 1 / (M^-1)_ii of the reference's multibody at its start, fingers 1-4 (proximal,
+                            # middle, distal), thumb (measured: benchmarks/reference_side_by_side.py inertia)
+                            bullet_inertia=(1.18e-6, 3.01e-7, 1.72e-7) * 4 + (1.20e-6, 1.92e-7)),
         ee_link="l_grasp_point",
         hand_root="l_wrist",
         touch_root="l_fingers",  # the reference's contact links 36-49: the 14 finger links
