@@ -2,7 +2,7 @@
 
 Reproduces: repertoire sizes (13148 +- 4574 Baxter, 3490 +- 4706 Pepper, 3929 +- 2262 Kuka),
 coverage and sample efficiency per robot (Fig. 2), mug grasp-style shares (Fig. 3). Pepper's hand
-runs with the reference's link friction (``EXPERIMENTS["multi_robot"]["options"]``).
+runs with the reference's link friction and finger motors (``EXPERIMENTS["multi_robot"]["options"]``).
 """
 from common import EXPERIMENTS, execute, parse
 

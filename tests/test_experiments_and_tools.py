@@ -23,10 +23,11 @@ def test_quick_experiment(script, n, tmp_path):
     summaries = json.load(open(out / "summaries.json"))
     assert len(summaries) == n and all(s["complete"] for s in summaries)
     assert (out / "report" / "table.md").exists() and (out / "report" / "figures" / "coverage.png").exists()
-    frictions = {d.name: json.load(open(d / "config.json")).get("hand_friction") for d in out.iterdir() if (d / "config.json").exists()}
-    assert len(frictions) == n
-    # §V-A's Pepper has the reference's hand friction; every other condition the scene's
-    assert all(f == (0.5 if name == "pepper-mug-nsmbs" else None) for name, f in frictions.items()), frictions
+    hands = {d.name: (lambda c: (c.get("hand_friction"), c.get("gripper_motors")))(json.load(open(d / "config.json")))
+             for d in out.iterdir() if (d / "config.json").exists()}
+    assert len(hands) == n
+    # §V-A's Pepper has the reference's hand friction and finger motors; every other condition the scene's
+    assert all(h == ((0.5, "bullet") if name == "pepper-mug-nsmbs" else (None, "servo")) for name, h in hands.items()), hands
 
 
 @pytest.mark.slow
