@@ -25,6 +25,25 @@ def test_fixture_native(key):
         assert int(out.style[0]) > 0  # a successful mug grasp has a style
 
 
+#: a handle grasp of §V-A's Pepper run (the reference's link friction and finger motors), and its
+#: options; the near miss is the same motion with the hand never closing
+PEPPER_BULLET_OPTIONS = SceneOptions(hand_friction=0.5, gripper_motors="bullet")
+PEPPER_BULLET_HANDLE = [-0.987407, 0.209152, 0.645683, -0.119348, 0.32192, -0.512722, 0.0937521, 0.212818, -0.623039, -0.588233, 0.875301, -0.0875491, -0.135851, 0.201624, 0.764619, -0.53506, -0.218843, 0.0540612, 0.403739]
+
+
+def _pepper_bullet_pair():
+    return np.array([PEPPER_BULLET_HANDLE, PEPPER_BULLET_HANDLE[:-1] + [1.0]])
+
+
+@pytest.mark.parametrize("backend", ["native", pytest.param("mjx", marks=pytest.mark.slow)])
+def test_pepper_mug_under_bullet_finger_motors_holds_a_handle_grasp_not_its_near_miss(backend):
+    from nsmbs_jax.outcome import STYLES
+    out = make_evaluator("pepper", "mug", backend, threads=1, options=PEPPER_BULLET_OPTIONS)(_pepper_bullet_pair())
+    assert np.asarray(out.success).tolist() == [True, False]
+    assert bool(out.valid[1]) and bool(out.touched[1])
+    assert STYLES[int(out.style[0])] == "handle"
+
+
 @pytest.mark.parametrize("key", FIX)
 def test_fixture_native_same_without_sleep(key):
     """MuJoCo's sleeping (on by default on the CPU) changes no fixture's outcome: success, validity,
