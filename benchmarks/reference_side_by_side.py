@@ -30,6 +30,9 @@ is drawn, never collided).
     # grasp states: ours at the motion's last step, set in the reference's scene and held there for 1 s
     python benchmarks/reference_side_by_side.py states --robot pepper --object mug -g io.npy --run RUN -o st_io.json
     PYBULLET_PYTHON benchmarks/reference_side_by_side.py hold --grab GRAB --robot pepper --object mug --states st_io.json -o hold_io.json
+    #   (--static-object: the object immovable, the hand's motors pressing on a rigid stop)
+    # each joint's effective inertia in the reference (what its Bullet motor presses with scales with it)
+    PYBULLET_PYTHON benchmarks/reference_side_by_side.py inertia --grab GRAB --robot pepper
     # arm tracking: the reference's joints and endpoint at every control step, then ours against them
     PYBULLET_PYTHON benchmarks/reference_side_by_side.py track --grab GRAB -g g.npy --index 0 3 -o track.json
     python benchmarks/reference_side_by_side.py track-compare track.json -g g.npy
@@ -675,7 +678,7 @@ def main():
     s.add_argument("--object", required=True, choices=["cube", "sphere", "mug", "pin", "gamepad"])
     s.add_argument("--states", required=True, help="the output of `states`")
     s.add_argument("--mesh-stand-in", help="a mesh file put where a visual mesh of theirs is missing")
-    s.add_argument("--static-object", action="store_true", help="the object immovable (its motors against a rigid stop)")
+    s.add_argument("--static-object", action="store_true", help="the object immovable (the hand's motors against a rigid stop)")
     s.add_argument("-o", "--output", required=True)
     s.set_defaults(func=cmd_hold)
     s = sub.add_parser("inertia")

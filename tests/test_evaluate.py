@@ -35,9 +35,12 @@ def _pepper_bullet_pair():
     return np.array([PEPPER_BULLET_HANDLE, PEPPER_BULLET_HANDLE[:-1] + [1.0]])
 
 
-@pytest.mark.parametrize("backend", ["native", pytest.param("mjx", marks=pytest.mark.slow)])
+@pytest.mark.parametrize("backend", ["native", pytest.param("mjx", marks=pytest.mark.slow),
+                                     pytest.param("warp", marks=pytest.mark.slow)])
 def test_pepper_mug_under_bullet_finger_motors_holds_a_handle_grasp_not_its_near_miss(backend):
     from nsmbs_jax.outcome import STYLES
+    if backend == "warp":
+        pytest.importorskip("warp", reason="the warp backend needs warp-lang (in the test extra)")
     out = make_evaluator("pepper", "mug", backend, threads=1, options=PEPPER_BULLET_OPTIONS)(_pepper_bullet_pair())
     assert np.asarray(out.success).tolist() == [True, False]
     assert bool(out.valid[1]) and bool(out.touched[1])
