@@ -8,10 +8,15 @@ near contact, so read a lever against the others, not against the baseline alone
 
     python benchmarks/grasp_levers.py --robot pepper --object mug -g io.npy -g handle.npy [--run RUN]
         [--levers baseline "finger torque x0.5" "elliptic cone + contact friction x0.7" ...]
+        [--interpolation quadratic-spline] [--reference ref_io.json --reference ref_handle.json]
         [--threads N] [-o levers.json]
 
 ``-g`` takes genomes written by ``reference_side_by_side.py genomes`` (``--from-run RUN --style S``);
-``--run`` replays with that run's physics options and interpolation.
+``--run`` replays with that run's physics options and interpolation. ``--reference`` takes the
+reference's episodes of the same genomes (``reference_side_by_side.py reference``, run with the
+same interpolation): each lever's grasps are then split into those the reference makes too, ours
+only and the reference's only, so a lever that brings our physics nearer the reference's shows as
+more grasps in both and fewer on one side.
 """
 import argparse
 import json
@@ -69,6 +74,24 @@ _PEPPER_STALL = {**{f"LFinger{i}{k}": g for i in (1, 2, 3, 4) for k, g in ((1, 0
                  "LThumb1": 0.25, "LThumb2": 0.1}
 
 
+def _caps_of(caps):
+    """Each named hand joint's torque cap set to ``caps[name]`` (N m); the other joints as they are."""
+    def lever(m, sc):
+        for i in _hand_actuators(m, sc):
+            name = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, m.actuator_trnid[i, 0])
+            if name in caps:
+                m.actuator_forcerange[i] = (-caps[name], caps[name])
+    return lever
+
+
+#: what Kuka's fingertip motors press with at most in the reference: Bullet's position motor against a
+#: stop gives min(cap, 50 * I * min(maxVelocity, 24 * error) / dt) (benchmarks/bullet_motor_stall.py),
+#: with the tip joints' effective inertia I = 1.06e-4 kg m^2 (``reference_side_by_side.py inertia``),
+#: their 0.5 rad/s and dt = 1/240 s: 0.636 N m where the cap is 10. The base joints (I = 2.39e-3) reach
+#: their 10 N m cap.
+_KUKA_TIP_STALL = {j: 50 * 1.06e-4 * 0.5 * 240 for j in ("left_base_tip_joint", "right_base_tip_joint")}
+
+
 def _contacts(field, value):
     def lever(m, sc):
         for g in _contact_geoms(m, sc):
@@ -98,6 +121,7 @@ LEVERS = {
     "finger torque x0": _scale_caps(0.0),
     "finger gain x0.1": _scale_gain(0.1),
     "finger gains as the reference's stall": _stall_gains(_PEPPER_STALL),
+    "fingertip torque as the reference's stall": _caps_of(_KUKA_TIP_STALL),
     "elliptic cone": _cone,
     "stiffer contacts (solref 0.002)": _contacts("geom_solref", (0.002,)),
     "harder contacts (solimp 0.99)": _contacts("geom_solimp", (0.99, 0.999)),
@@ -105,8 +129,15 @@ LEVERS = {
 }
 
 
-def replay(robot, obj, genome_sets, levers, run=None, threads=None):
+def replay(robot, obj, genome_sets, levers, run=None, threads=None, interpolation=None):
     """{lever: [grasps kept of each genome set]} on the native backend."""
+    res = outcomes(robot, obj, genome_sets, levers, run, threads, interpolation)
+    return {name: [int(s.sum()) for s in sets] for name, sets in res.items()}
+
+
+def outcomes(robot, obj, genome_sets, levers, run=None, threads=None, interpolation=None):
+    """{lever: [each genome set's success, one bool a genome]} on the native backend; ``interpolation``
+    overrides the run's (default cubic, the package's)."""
     from nsmbs_jax.errors import InputError
     from nsmbs_jax.evaluate import make_evaluator
     from nsmbs_jax.scenes import SceneOptions
@@ -118,6 +149,7 @@ def replay(robot, obj, genome_sets, levers, run=None, threads=None):
         from nsmbs_jax.runs.folder import run_config, scene_options
         cfg = run_config(run)
         opts, interp = scene_options(cfg), cfg.get("interpolation", "cubic")
+    interp = interpolation or interp
     ev = make_evaluator(robot, obj, "native", threads=threads, interpolation=interp, options=opts)
     # the C threads step models of their own (shared by every evaluator of the scene): change those,
     # and put every field a lever touches back before the next
@@ -135,7 +167,7 @@ def replay(robot, obj, genome_sets, levers, run=None, threads=None):
             for m in models:
                 for part in name.split(" + "):  # levers joined by " + " act together
                     LEVERS[part](m, ev.scene)
-            out[name] = [int(np.asarray(ev(g).success).sum()) for g in genome_sets]
+            out[name] = [np.asarray(ev(g).success, bool) for g in genome_sets]
         finally:
             restore()
     return out
@@ -149,23 +181,48 @@ def main(argv=None):
     p.add_argument("-g", "--genomes", action="append", required=True, help="a .npy of genomes (repeat for more sets)")
     p.add_argument("--run", default=None, help="replay with this run folder's physics options")
     p.add_argument("--levers", nargs="+", default=list(LEVERS), help=f"of: {', '.join(LEVERS)}; levers joined by ' + ' act together")
+    p.add_argument("--interpolation", choices=["cubic", "quadratic-spline"], default=None,
+                   help="instead of the run's (default cubic); the reference's is quadratic-spline")
+    p.add_argument("--reference", action="append", default=None, metavar="REF_JSON",
+                   help="the reference's episodes of the same genomes (reference_side_by_side.py reference), one a -g "
+                        "in its order: each lever's grasps are then split into those the reference makes too and not")
     p.add_argument("--threads", type=int, default=None)
     p.add_argument("-o", "--output", default=None)
     a = p.parse_args(argv)
     try:
         sets = [np.load(f) for f in a.genomes]
-        res = replay(a.robot, a.object, sets, a.levers, a.run, a.threads)
-    except (InputError, OSError, ValueError) as exc:
+        refs = None
+        if a.reference is not None:
+            if len(a.reference) != len(sets):
+                raise InputError(f"{len(a.reference)} --reference for {len(sets)} -g: give one a genome set")
+            refs = [np.array([bool(e["grasped"]) for e in json.load(open(f))["episodes"]]) for f in a.reference]
+            wrong = [f for f, r, g in zip(a.reference, refs, sets) if len(r) != len(g)]
+            if wrong:
+                raise InputError(f"{wrong[0]} has another number of episodes than its genomes")
+        res = outcomes(a.robot, a.object, sets, a.levers, a.run, a.threads, a.interpolation)
+    except (InputError, OSError, ValueError, KeyError) as exc:
         print(f"grasp_levers: {exc}", file=sys.stderr)
         return 2
     names = [os.path.basename(f) for f in a.genomes]
+    kept = {lever: [int(s.sum()) for s in got] for lever, got in res.items()}
+    split = None
+    if refs is not None:  # [both, ours only, the reference's only] for each set
+        split = {lever: [[int((s & r).sum()), int((s & ~r).sum()), int((~s & r).sum())] for s, r in zip(got, refs)]
+                 for lever, got in res.items()}
+        print("grasps: all (in both / ours only / the reference's only); the reference: "
+              + ", ".join(f"{n} {int(r.sum())}" for n, r in zip(names, refs)))
     print("| lever | " + " | ".join(f"{n} ({len(s)})" for n, s in zip(names, sets)) + " |")
     print("|---|" + "---|" * len(sets))
-    for lever, kept in res.items():
-        print(f"| {lever} | " + " | ".join(map(str, kept)) + " |")
+    for lever, k in kept.items():
+        cells = [str(x) if split is None else f"{x} ({'/'.join(map(str, split[lever][i]))})" for i, x in enumerate(k)]
+        print(f"| {lever} | " + " | ".join(cells) + " |")
     if a.output:
+        doc = dict(robot=a.robot, object=a.object, genomes=names, sizes=[len(s) for s in sets], kept=kept,
+                   interpolation=a.interpolation)
+        if split is not None:
+            doc.update(reference=[int(r.sum()) for r in refs], both_ours_only_reference_only=split)
         with open(a.output, "w") as fh:
-            json.dump(dict(robot=a.robot, object=a.object, genomes=names, sizes=[len(s) for s in sets], kept=res), fh, indent=1)
+            json.dump(doc, fh, indent=1)
     return 0
 
 

@@ -476,3 +476,37 @@ def test_grasp_levers_keep_a_known_grasp_as_it_is_and_lose_it_without_finger_tor
     assert r.returncode == 2 and r.stderr.count("\n") == 1 and "unknown lever 'no such lever'" in r.stderr
     with pytest.raises(InputError, match="unknown lever 'stiffer'"):
         grasp_levers.replay("pepper", "cube", [g], ["baseline + stiffer"], threads=1)
+
+
+def test_grasp_levers_fingertip_caps_and_the_reference_split(tmp_path):
+    """The fingertip lever caps only Kuka's two tip joints, at Bullet's stall torque; with --reference each
+    lever's grasps split into both / ours only / the reference's only, and a reference of another length
+    is one line, exit 2."""
+    import mujoco
+    sys.path.insert(0, os.path.join(ROOT, "benchmarks"))
+    import grasp_levers
+    from nsmbs_jax.evaluate import make_evaluator
+    ev = make_evaluator("kuka_iiwa14", "mug", "native", threads=1)
+    m = ev._native.sim_model
+    before = m.actuator_forcerange.copy()
+    grasp_levers.LEVERS["fingertip torque as the reference's stall"](m, ev.scene)
+    names = [mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, m.actuator_trnid[i, 0]) for i in range(m.nu)]
+    for i, n in enumerate(names):
+        want = (-0.636, 0.636) if n in ("left_base_tip_joint", "right_base_tip_joint") else tuple(before[i])
+        np.testing.assert_allclose(m.actuator_forcerange[i], want, rtol=1e-9)
+    m.actuator_forcerange[:] = before
+    fx = json.load(open(os.path.join(ROOT, "tests", "fixtures", "grasps.json")))["kuka_iiwa14/mug"]
+    np.save(tmp_path / "g.npy", np.array([fx["good"], fx["near_miss"]]))
+    got = grasp_levers.outcomes("kuka_iiwa14", "mug", [np.load(tmp_path / "g.npy")], ["baseline"], threads=1)
+    np.testing.assert_array_equal(got["baseline"][0], [True, False])
+    json.dump({"episodes": [{"grasped": False}, {"grasped": True}]}, open(tmp_path / "ref.json", "w"))
+    cmd = [sys.executable, os.path.join(ROOT, "benchmarks", "grasp_levers.py"), "--robot", "kuka_iiwa14", "--object", "mug",
+           "-g", str(tmp_path / "g.npy"), "--levers", "baseline", "--threads", "1", "-o", str(tmp_path / "lev.json")]
+    r = subprocess.run(cmd + ["--reference", str(tmp_path / "ref.json")], capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 0, r.stderr
+    assert "| baseline | 1 (0/1/1) |" in r.stdout
+    doc = json.load(open(tmp_path / "lev.json"))
+    assert doc["both_ours_only_reference_only"] == {"baseline": [[0, 1, 1]]} and doc["reference"] == [1]
+    json.dump({"episodes": [{"grasped": False}]}, open(tmp_path / "short.json", "w"))
+    r = subprocess.run(cmd + ["--reference", str(tmp_path / "short.json")], capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 2 and r.stderr.count("\n") == 1 and "another number of episodes" in r.stderr
