@@ -53,6 +53,14 @@
 #             $WBATCHES with raw MuJoCo Warp in as many parts, for each k in $WSPHYS
 #       boxbox MuJoCo Warp's box-box collider (NSMBS_WARP_BOX_BOX in $BOXBOX, default gjk primitive): the
 #             10-seed rollout and generation, the sweep's folder resumed (late), physics at $WBATCHES with raw
+#       campaign experiments/campaign.py for a device window, in /tmp/campaign: the first call starts each
+#             ';'-separated line of $CAMPAIGNS (campaign.py run arguments, e.g. "--experiments objects --cells
+#             baxter-pin-nsmbs --backend warp; --experiments objects --cells baxter-sphere-nsmbs --backend
+#             native --threads 14") as a background campaign of $GM minutes (default 24; a native line runs
+#             with JAX_PLATFORMS=cpu on the host's cores); every call prints their status each 45 s until
+#             $END s (default 540) or none runs, and once none runs packs the run folders (newest checkpoint,
+#             15 MiB parts, campaign.py pack) and the logs into $OUT/parts. Parts carried in .cmp/ (the
+#             earlier window's) are unpacked first, so the campaigns continue
 #       setup only the installs (and keeping .wpa's part for the next call)
 # Each part has its own timeout (env *_TIMEOUT) so that a call ends inside the device's 600 s.
 set -u
@@ -337,9 +345,32 @@ PY
     done
     keep_kernels
     ;;
+  campaign)
+    C=/tmp/campaign; T0=$(date +%s)
+    if [ -d .cmp ] && [ ! -d $C ]; then python3 experiments/campaign.py unpack --parts .cmp --out $C || exit 1; fi
+    if ! ls $C/*.pid >/dev/null 2>&1; then
+      mkdir -p $C
+      IFS=';' read -ra lines <<< "${CAMPAIGNS:?set CAMPAIGNS to campaign.py run arguments, ';' between campaigns}"
+      for l in "${lines[@]}"; do
+        case "$l" in *"--backend native"*) plat=cpu ;; *) plat=${JAX_PLATFORMS:-} ;; esac
+        JAX_PLATFORMS=$plat python3 experiments/campaign.py run --out $C --minutes ${GM:-24} $l --background || exit 1
+      done
+    fi
+    alive() { for f in $C/*.pid; do kill -0 "$(cat "$f")" 2>/dev/null && return 0; done; return 1; }
+    while alive && [ $(( $(date +%s) - T0 )) -lt ${END:-540} ]; do
+      sleep 45; echo "---- $(( $(date +%s) - T0 )) s"
+      python3 experiments/campaign.py status --out $C
+      for f in $C/*.log; do tail -c 300 "$f" | tr '\r' '\n' | grep -v -i warning | tail -1 | cut -c1-160; done
+      nvidia-smi --query-gpu=utilization.gpu,memory.used --format=csv,noheader
+    done
+    if ! alive; then
+      rm -rf "$OUT/parts" && python3 experiments/campaign.py pack --out $C --parts "$OUT/parts" --part-mb 15
+      (cd $C && tar -czf "$OUT/parts/logs.tgz" *.log) && ls -la "$OUT/parts"
+    fi
+    ;;
   setup)
     ;;
   *)
-    echo "unknown mode $1 (mjx, warp, wphys, wgraph, split, cli, chunks, stages, unroll, cputhreads, mjxbudget, repeat, episode, detcost, sweep, late, gsteps, streams, boxbox, setup)"; exit 2
+    echo "unknown mode $1 (mjx, warp, wphys, wgraph, split, cli, chunks, stages, unroll, cputhreads, mjxbudget, repeat, episode, detcost, sweep, late, gsteps, streams, boxbox, campaign, setup)"; exit 2
     ;;
 esac
