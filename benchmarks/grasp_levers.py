@@ -40,6 +40,11 @@ def _contact_geoms(m, sc):
     return [g for g in range(m.ngeom) if m.geom_bodyid[g] in bodies]
 
 
+def _joint_name(m, i):
+    """The name of the joint actuator ``i`` drives."""
+    return mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, m.actuator_trnid[i, 0])
+
+
 def _scale_caps(f):
     def lever(m, sc):
         for i in _hand_actuators(m, sc):
@@ -59,7 +64,7 @@ def _stall_gains(gains):
     """Each named hand joint's servo gain set to ``gains[name]`` (N m/rad), damping scaled with it."""
     def lever(m, sc):
         for i in _hand_actuators(m, sc):
-            name = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, m.actuator_trnid[i, 0])
+            name = _joint_name(m, i)
             f = gains[name] / m.actuator_gainprm[i, 0]
             m.actuator_gainprm[i, 0] *= f
             m.actuator_biasprm[i, 1:3] *= f
@@ -75,21 +80,24 @@ _PEPPER_STALL = {**{f"LFinger{i}{k}": g for i in (1, 2, 3, 4) for k, g in ((1, 0
 
 
 def _caps_of(caps):
-    """Each named hand joint's torque cap set to ``caps[name]`` (N m); the other joints as they are."""
+    """Each named hand joint's torque cap set to ``caps()[name]`` (N m); the other joints as they are."""
     def lever(m, sc):
+        caps_ = caps()
         for i in _hand_actuators(m, sc):
-            name = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, m.actuator_trnid[i, 0])
-            if name in caps:
-                m.actuator_forcerange[i] = (-caps[name], caps[name])
+            name = _joint_name(m, i)
+            if name in caps_:
+                m.actuator_forcerange[i] = (-caps_[name], caps_[name])
     return lever
 
 
-#: what Kuka's fingertip motors press with at most in the reference: Bullet's position motor against a
-#: stop gives min(cap, 50 * I * min(maxVelocity, 24 * error) / dt) (benchmarks/bullet_motor_stall.py),
-#: with the tip joints' effective inertia I = 1.06e-4 kg m^2 (``reference_side_by_side.py inertia``),
-#: their 0.5 rad/s and dt = 1/240 s: 0.636 N m where the cap is 10. The base joints (I = 2.39e-3) reach
-#: their 10 N m cap.
-_KUKA_TIP_STALL = {j: 50 * 1.06e-4 * 0.5 * 240 for j in ("left_base_tip_joint", "right_base_tip_joint")}
+def _kuka_tip_stall():
+    """What Kuka's fingertip motors press with at most in the reference: Bullet's position motor against
+    a stop (``compose.bullet_motor``'s cap) with the tip joints' effective inertia 1.06e-4 kg m^2
+    (``reference_side_by_side.py inertia``), their 0.5 rad/s and 10 N m: 0.636 N m. The base joints
+    (2.39e-3) reach their 10 N m cap."""
+    from nsmbs_jax.scenes.compose import bullet_motor
+    cap = bullet_motor(1.06e-4, 10.0, 0.5)[2]
+    return {j: cap for j in ("left_base_tip_joint", "right_base_tip_joint")}
 
 
 def _contacts(field, value):
@@ -121,7 +129,7 @@ LEVERS = {
     "finger torque x0": _scale_caps(0.0),
     "finger gain x0.1": _scale_gain(0.1),
     "finger gains as the reference's stall": _stall_gains(_PEPPER_STALL),
-    "fingertip torque as the reference's stall": _caps_of(_KUKA_TIP_STALL),
+    "fingertip torque as the reference's stall": _caps_of(_kuka_tip_stall),
     "elliptic cone": _cone,
     "stiffer contacts (solref 0.002)": _contacts("geom_solref", (0.002,)),
     "harder contacts (solimp 0.99)": _contacts("geom_solimp", (0.99, 0.999)),
